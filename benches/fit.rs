@@ -3,14 +3,18 @@
 //! The fit is one tridiagonal solve (Thomas algorithm, O(n)); the reference builds the same
 //! system as a dense matrix and solves it by LU (O(n³)), which is what a direct transcription
 //! of the paper's equations would do. The throughput is in anchors, so criterion reports the
-//! time per anchor directly; the claim is that it stays flat from 10³ to 10⁶.
+//! time per anchor directly; the claim is that it stays flat from 10³ to 10⁶, and
+//! `fit/output-floor` (writing the same output without solving) is the peer that shows how
+//! much of the 10⁶ case is the memory traffic of the output alone.
 
 use std::hint::black_box;
 use std::time::Duration;
 
 use c2path::nalgebra::{DMatrix, Point2, Vector2};
 use c2path::{CubicBezier, Spline};
-use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use criterion::{
+    BenchmarkGroup, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main,
+};
 
 #[path = "support/cpu.rs"]
 mod cpu;
@@ -58,11 +62,21 @@ fn dense_fit(p: &[Point2<f64>], sh: f64, gh: f64) -> Vec<CubicBezier> {
         .collect()
 }
 
-fn bench_fit(c: &mut Criterion<ThreadCpu>) {
-    let mut group = c.benchmark_group("fit/tridiagonal");
-    group.sample_size(20);
+/// A group with `samples` samples, 1 s of warm-up and 3 s of measurement.
+fn timed_group<'a>(
+    c: &'a mut Criterion<ThreadCpu>,
+    name: &str,
+    samples: usize,
+) -> BenchmarkGroup<'a, ThreadCpu> {
+    let mut group = c.benchmark_group(name);
+    group.sample_size(samples);
     group.warm_up_time(Duration::from_secs(1));
     group.measurement_time(Duration::from_secs(3));
+    group
+}
+
+fn bench_fit(c: &mut Criterion<ThreadCpu>) {
+    let mut group = timed_group(c, "fit/tridiagonal", 20);
     // The degenerate case: two anchors, one segment, no system to solve.
     for n in [2usize, 100, 1_000, 10_000, 100_000, 1_000_000] {
         let a = anchors(n);
@@ -75,10 +89,7 @@ fn bench_fit(c: &mut Criterion<ThreadCpu>) {
 
     // The same fits into one reused spline (`Spline::refit`), as a re-plan loop does: no
     // fresh output pages, so what is left is the solve itself.
-    let mut group = c.benchmark_group("fit/refit");
-    group.sample_size(20);
-    group.warm_up_time(Duration::from_secs(1));
-    group.measurement_time(Duration::from_secs(3));
+    let mut group = timed_group(c, "fit/refit", 20);
     for n in [100usize, 1_000, 10_000, 100_000, 1_000_000] {
         let a = anchors(n);
         let mut spline = Spline::fit(&a, 0.3, -0.2).unwrap();
@@ -89,10 +100,29 @@ fn bench_fit(c: &mut Criterion<ThreadCpu>) {
     }
     group.finish();
 
-    let mut group = c.benchmark_group("fit/dense-lu");
-    group.sample_size(10);
-    group.warm_up_time(Duration::from_secs(1));
-    group.measurement_time(Duration::from_secs(3));
+    // The floor any fit with this output pays: the same n − 1 segments written from the
+    // anchors into reused storage, with no system solved (the memory traffic of `refit`
+    // without its arithmetic). Above the caches, `refit` can be no faster than this.
+    let mut group = timed_group(c, "fit/output-floor", 20);
+    for n in [100usize, 1_000, 10_000, 100_000, 1_000_000] {
+        let a = anchors(n);
+        let mut out: Vec<CubicBezier> = Vec::with_capacity(n);
+        group.throughput(Throughput::Elements(n as u64));
+        group.bench_with_input(BenchmarkId::from_parameter(n), &a, |b, a| {
+            b.iter(|| {
+                out.clear();
+                out.extend(
+                    black_box(a)
+                        .windows(2)
+                        .map(|w| CubicBezier::new(w[0], w[0], w[1], w[1])),
+                );
+                black_box(&out);
+            });
+        });
+    }
+    group.finish();
+
+    let mut group = timed_group(c, "fit/dense-lu", 10);
     for n in [10usize, 100, 1_000] {
         let a = anchors(n);
         // Same curve as the tridiagonal fit.

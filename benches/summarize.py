@@ -159,7 +159,7 @@ def main():
     print(astar_table(res))
     print("\n## fit (ns per anchor)\n")
     print(per_element_table(res, [("fit/tridiagonal", None), ("fit/refit", None),
-                                  ("fit/dense-lu", None)]))
+                                  ("fit/output-floor", None), ("fit/dense-lu", None)]))
     print("\n## arc length (ns per segment; locate: ns per query)\n")
     print(per_element_table(res, [("arclength/total", "c2path-table"),
                                   ("arclength/total", "c2path-segment_length"),

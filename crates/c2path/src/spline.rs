@@ -56,8 +56,9 @@ impl Spline {
     /// [`MAX_COORDINATE`].
     ///
     /// # Performance
-    /// O(n) time, three passes over the anchors; allocates the output and one scratch buffer
-    /// of n vectors, and writes each output segment once.
+    /// O(n) time: one pass to validate the anchors, one to solve and write each output
+    /// segment once; allocates the output and one scratch buffer of at most 576 vectors
+    /// (9 KiB).
     pub fn fit(anchors: &[Point2<f64>], start_heading: f64, goal_heading: f64) -> Result<Spline> {
         let mut spline = Spline {
             segments: Vec::new(),
@@ -67,7 +68,7 @@ impl Spline {
     }
 
     /// [`Spline::fit`] into this spline, reusing its storage: a re-plan loop that refits
-    /// every cycle allocates nothing but the scratch buffer once the storage has grown (a
+    /// every cycle allocates nothing but the 9 KiB scratch once the storage has grown (a
     /// fresh output of 10⁶ segments is 64 MB of new pages, whose page faults cost as much as
     /// the fit itself).
     ///
@@ -94,12 +95,11 @@ impl Spline {
         // eq. 11 for v = 1 … m (m = n − 1): D_{v−1} + 4 D_v + D_{v+1} = 3 (P_{v+1} − P_{v−1}),
         // with the known D_n moved to the right-hand side r_v. The Thomas algorithm runs from
         // the end, so that the substitution runs forwards and writes each segment once, in
-        // order (one pass over the output, no initialisation): eliminating from the end gives
-        // D_v = f_v − e_v D_{v−1} with e_v = 1/(4 − e_{v+1}), f_v = (r_v − f_{v+1}) e_v and
-        // e_{m+1} = f_{m+1} = 0, and the substitution starts from the known D_0.
+        // order: eliminating from the end gives D_v = f_v − e_v D_{v−1} with
+        // e_v = 1/(4 − e_{v+1}), f_v = (r_v − f_{v+1}) e_v and e_{m+1} = f_{m+1} = 0, and the
+        // substitution starts from the known D_0.
         // e_v depends only on the distance m − v from the end, and the iteration reaches its
-        // fixed point 2 − √3 in double precision after 14 steps: a table of 16 holds them all,
-        // so the scratch buffer holds only f_v (at index m − v).
+        // fixed point 2 − √3 in double precision after 14 steps: a table of 16 holds them all.
         let mut e_table = [0.0_f64; 16];
         let mut e = 0.0;
         for t in &mut e_table {
@@ -108,34 +108,49 @@ impl Spline {
         }
         let m = n - 1;
         let e_at = |v: usize| e_table[(m - v).min(15)];
-        let mut scratch: Vec<Vector2<f64>> = Vec::with_capacity(m);
-        let mut f = Vector2::zeros();
-        for v in (1..=m).rev() {
-            let mut rhs = (p[v + 1] - p[v - 1]) * 3.0;
-            if v == m {
-                rhs -= dn;
-            }
-            f = (rhs - f) * e_at(v);
-            scratch.push(f);
-        }
-        // Forward substitution; segment v − 1 is complete once D_v is known (control points
-        // from the derivatives, eq. 6–9 with C¹ continuity, eq. 10).
+        // Blocked, in one pass over anchors and output: f_v is a sum of r_w (w ≥ v) with
+        // weights of at most e^(w − v), e ≤ 2 − √3 < 0.268, so eliminating a block of BLOCK
+        // unknowns from LOOKAHEAD past its end (or from the true end, if nearer), starting
+        // from f = 0 there, changes f by at most 0.268⁶⁴ ≈ 3·10⁻³⁷ of the largest |f|: twenty
+        // orders of magnitude below rounding. The f of one block (at most 9 KiB, so in L1)
+        // are the only scratch; nothing but the anchors and the output touches memory.
+        const BLOCK: usize = 512;
+        const LOOKAHEAD: usize = 64;
+        let mut f_block = vec![Vector2::zeros(); m.min(BLOCK + LOOKAHEAD)];
         let segments = &mut self.segments;
         segments.clear();
         segments.reserve(n);
         let mut prev = d0;
-        for v in 1..=n {
-            let dv = if v <= m {
-                scratch[m - v] - prev * e_at(v)
-            } else {
-                dn
-            };
-            let seg = CubicBezier::new(p[v - 1], p[v - 1] + prev / 3.0, p[v] - dv / 3.0, p[v]);
-            // Cannot overflow: anchors are within MAX_COORDINATE, so every right-hand side is
-            // below 10¹⁴ and, the system being diagonally dominant (4 > 1 + 1), so is every D.
-            debug_assert!(seg.is_finite());
-            segments.push(seg);
-            prev = dv;
+        // Block v ∈ [first, last]; the windows of anchors make every index provably in bounds.
+        for first in (1..=n).step_by(BLOCK) {
+            let last = (first + BLOCK - 1).min(n);
+            let top = (last + LOOKAHEAD).min(m);
+            // f_v for v = top down to first (none if the block is only v = n > m).
+            let mut f = Vector2::zeros();
+            if first <= top {
+                let unknowns = (first..top + 1).zip(p[first - 1..top + 2].windows(3));
+                for (slot, (v, w)) in f_block.iter_mut().zip(unknowns).rev() {
+                    let mut rhs = (w[2] - w[0]) * 3.0;
+                    if v == m {
+                        rhs -= dn;
+                    }
+                    f = (rhs - f) * e_at(v);
+                    *slot = f;
+                }
+            }
+            // Forward substitution; segment v − 1 is complete once D_v is known (control
+            // points from the derivatives, eq. 6–9 with C¹ continuity, eq. 10). The last
+            // segment ends at the known D_n.
+            let inner = (first..last.min(m) + 1).zip(p[first - 1..].windows(2));
+            segments.extend(f_block.iter().zip(inner).map(|(fv, (v, w))| {
+                let dv = fv - prev * e_at(v);
+                let seg = segment(w[0], prev, w[1], dv);
+                prev = dv;
+                seg
+            }));
+            if last == n {
+                segments.push(segment(p[n - 1], prev, p[n], dn));
+            }
         }
         Ok(())
     }
@@ -227,6 +242,15 @@ impl Spline {
     }
 }
 
+/// Segment `(P_v, P_v + D_v/3, P_{v+1} − D_{v+1}/3, P_{v+1})` (eq. 6–9 with eq. 10).
+fn segment(p: Point2<f64>, dp: Vector2<f64>, q: Point2<f64>, dq: Vector2<f64>) -> CubicBezier {
+    let seg = CubicBezier::new(p, p + dp / 3.0, q - dq / 3.0, q);
+    // Cannot overflow in a fit: anchors are within MAX_COORDINATE, so every right-hand side
+    // is below 10¹⁴ and, the system being diagonally dominant (4 > 1 + 1), so is every D.
+    debug_assert!(seg.is_finite());
+    seg
+}
+
 /// The unit vector at `angle` radians.
 pub fn heading_vector(angle: f64) -> Vector2<f64> {
     Vector2::new(angle.cos(), angle.sin())
@@ -246,6 +270,15 @@ fn validate_anchors(anchors: &[Point2<f64>]) -> Result<()> {
             ),
         });
     }
+    // The common case in one branch-free pass (false for NaN, ±∞, too far, or coincident);
+    // only a rejected input is searched again for the first offending anchor.
+    let in_range = |p: &Point2<f64>| p.x.abs() <= MAX_COORDINATE && p.y.abs() <= MAX_COORDINATE;
+    let apart = |w: &[Point2<f64>]| (w[1] - w[0]).norm() > DUPLICATE_TOLERANCE;
+    let all_fine = anchors.iter().fold(true, |ok, p| ok & in_range(p))
+        && anchors.windows(2).fold(true, |ok, w| ok & apart(w));
+    if all_fine {
+        return Ok(());
+    }
     for p in anchors {
         for (name, v) in [("anchor x", p.x), ("anchor y", p.y)] {
             finite(name, v)?;
@@ -258,15 +291,12 @@ fn validate_anchors(anchors: &[Point2<f64>]) -> Result<()> {
             }
         }
     }
-    if let Some(i) = anchors
-        .windows(2)
-        .position(|w| (w[1] - w[0]).norm() <= DUPLICATE_TOLERANCE)
-    {
-        return Err(Error::BadAnchors {
+    match anchors.windows(2).position(|w| !apart(w)) {
+        Some(i) => Err(Error::BadAnchors {
             reason: format!("anchors {i} and {} coincide", i + 1),
-        });
+        }),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 fn segment_max_abs_curvature(seg: &CubicBezier, accuracy: f64) -> f64 {
