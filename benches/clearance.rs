@@ -1,12 +1,14 @@
 //! Clearance (parry): the obstacle structure of a map, and the certified check of a planned
-//! curve, on the bundled maze and on a 512 × 512 map.
+//! curve, on the bundled maze and on a 512 × 512 map; the obstacle build also on the worst
+//! case for its size, a 2048² checkerboard.
 
 use std::hint::black_box;
 use std::time::Duration;
 
+use c2path::nalgebra::Point2;
 use c2path::{
-    ClearanceOptions, Method, Obstacles, PlanOptions, Planner, Pose, load_movingai_map,
-    load_scenarios,
+    ClearanceOptions, Method, Obstacles, Occupancy, OccupancyGrid, PlanOptions, Planner, Pose,
+    load_movingai_map, load_scenarios,
 };
 use c2path_suite::data;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
@@ -20,11 +22,23 @@ fn bench_clearance(c: &mut Criterion<ThreadCpu>) {
     let (maze, settings) = c2path_suite::maze();
     // A 512 × 512 MovingAI map (1 m cells): corridors four cells wide.
     let big = load_movingai_map(data("movingai/maze512-4-0.map")).unwrap();
+    // The worst case for the rectangle merge: a 2048² checkerboard, every pixel its own
+    // rectangle (2.1 M of them), grouped eight to a BVH leaf.
+    let n = 2048;
+    let squares = (0..n * n).map(|i| match (i % n + i / n) % 2 {
+        0 => Occupancy::Occupied,
+        _ => Occupancy::Free,
+    });
+    let board = OccupancyGrid::new(n, n, 0.05, Point2::origin(), squares.collect()).unwrap();
     let mut group = c.benchmark_group("clearance/build");
-    group.sample_size(20);
+    group.sample_size(10);
     group.warm_up_time(Duration::from_secs(1));
     group.measurement_time(Duration::from_secs(3));
-    for (name, grid) in [("maze", &maze), ("maze512", &big)] {
+    for (name, grid) in [
+        ("maze", &maze),
+        ("maze512", &big),
+        ("checkerboard2048", &board),
+    ] {
         eprintln!(
             "{name}: {} × {} pixels → {} rectangles",
             grid.width(),

@@ -29,7 +29,7 @@ use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 use nalgebra::Point2;
-use parry2d_f64::bounding_volume::Aabb;
+use parry2d_f64::bounding_volume::{Aabb, BoundingVolume};
 use parry2d_f64::math::Vector;
 use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy, BvhNode};
 use parry2d_f64::query::PointQuery;
@@ -189,58 +189,97 @@ pub struct ClearanceReport {
 /// space outside the map's rectangle.
 #[derive(Debug, Clone)]
 pub struct Obstacles {
-    /// The merged rectangles in cell indices `[ix0, iy0, ix1, iy1)` (upper bounds exclusive).
-    cells: Vec<[usize; 4]>,
-    /// The same rectangles in world coordinates; leaf `i` of `bvh` is `rects[i]`.
+    /// The merged rectangles in cell indices `[ix0, iy0, ix1, iy1)` (upper bounds exclusive),
+    /// ordered so that each leaf of `bvh` holds consecutive ones.
+    cells: Vec<[u32; 4]>,
+    /// Ordinary maps: the same rectangles in world coordinates, leaf `g` of `bvh` being
+    /// `rects[g]`. Empty for a grouped (noisy) map, which converts `cells` when queried.
     rects: Vec<Aabb>,
+    /// Grouped maps: leaf `g` holds `cells[starts[g]..starts[g + 1]]`. Empty otherwise.
+    starts: Vec<u32>,
     bvh: Bvh,
+    /// The world position of cell corner (0, 0), and the cell side.
+    origin: Vector,
+    resolution: f64,
     /// The map's rectangle in world coordinates.
     map: Aabb,
 }
+
+/// Maps with more rectangles than this (noisy maps: ordinary maps have a few thousand) put
+/// up to [`GROUP`] small rectangles in one BVH leaf; below it every rectangle is a leaf.
+const GROUP_ABOVE: usize = 1 << 16;
+/// Rectangles at most this many cells on both sides are grouped with the others whose
+/// lower-left corner lies in the same `TILE × TILE` tile, up to [`GROUP`] per BVH leaf: a
+/// noisy map (a checkerboard is the worst case) then needs a BVH of 1/8 the leaves, while
+/// long walls stay leaves of their own.
+const TILE: u32 = 8;
+/// The most rectangles in one BVH leaf of a noisy map.
+const GROUP: usize = 8;
 
 impl Obstacles {
     /// Prepares the obstacles of `grid`.
     ///
     /// Blocked pixels are merged row by row into maximal runs, and a run is extended upward
     /// while the next row has the identical run; the rectangles are disjoint and their union
-    /// is exactly the blocked pixels.
+    /// is exactly the blocked pixels. Small rectangles are grouped by map tile into BVH
+    /// leaves of up to 8.
     ///
     /// # Performance
     /// O(cells) for the merge plus O(n log n) for the BVH of n rectangles; about a
-    /// millisecond for a 200 × 170 map.
+    /// millisecond for a 200 × 170 map. A noisy map needs 16 bytes per rectangle plus a BVH
+    /// of an eighth of them: a 4096² checkerboard (8.4 M rectangles, the most a map within
+    /// [`MAX_MAP_CELLS`](crate::MAX_MAP_CELLS) can have) takes under 1 s and 0.5 GB.
     pub fn new(grid: &OccupancyGrid) -> Obstacles {
-        let cells = merge_blocked(grid);
-        let (o, res) = (grid.origin(), grid.resolution());
-        let x = |i: usize| o.x + i as f64 * res;
-        let y = |i: usize| o.y + i as f64 * res;
-        let rects: Vec<Aabb> = cells
-            .iter()
-            .map(|&[x0, y0, x1, y1]| {
-                Aabb::new(Vector::new(x(x0), y(y0)), Vector::new(x(x1), y(y1)))
-            })
-            .collect();
-        let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &rects);
-        let map = Aabb::new(
-            Vector::new(o.x, o.y),
-            Vector::new(x(grid.width()), y(grid.height())),
-        );
-        Obstacles {
+        let rects = merge_blocked(grid);
+        let group = if rects.len() > GROUP_ABOVE { GROUP } else { 1 };
+        Obstacles::with_leaves_of(grid, rects, group)
+    }
+
+    /// [`Obstacles::new`] from the merged `rects`, with up to `group` small rectangles per
+    /// BVH leaf.
+    fn with_leaves_of(grid: &OccupancyGrid, rects: Vec<[u32; 4]>, group: usize) -> Obstacles {
+        let (cells, starts) = group_by_tile(rects, grid.width(), grid.height(), group);
+        let o = grid.origin();
+        let mut obstacles = Obstacles {
             cells,
-            rects,
-            bvh,
-            map,
+            rects: Vec::new(),
+            starts,
+            bvh: Bvh::new(),
+            origin: Vector::new(o.x, o.y),
+            resolution: grid.resolution(),
+            map: Aabb::new_invalid(),
+        };
+        let size = [grid.width(), grid.height()].map(|n| n as u32);
+        obstacles.map = obstacles.world(&[0, 0, size[0], size[1]]);
+        let cells = &obstacles.cells;
+        if obstacles.starts.is_empty() {
+            obstacles.rects = cells.iter().map(|c| obstacles.world(c)).collect();
+            obstacles.bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &obstacles.rects);
+        } else {
+            let leaves: Vec<Aabb> = obstacles
+                .starts
+                .windows(2)
+                .map(|w| {
+                    let group = &cells[w[0] as usize..w[1] as usize];
+                    let bounds = |a: Aabb, c| a.merged(&obstacles.world(c));
+                    group.iter().fold(Aabb::new_invalid(), bounds)
+                })
+                .collect();
+            obstacles.bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &leaves);
         }
+        obstacles
     }
 
     /// Number of merged obstacle rectangles inside the map (the outside is not counted).
     pub fn rect_count(&self) -> usize {
-        self.rects.len()
+        self.cells.len()
     }
 
     /// The merged obstacle rectangles in world coordinates, as (bottom-left, top-right)
     /// corners; disjoint, and together exactly the blocked pixels.
     pub fn rects(&self) -> impl ExactSizeIterator<Item = (Point2<f64>, Point2<f64>)> + '_ {
-        self.rects.iter().map(|a| {
+        self.cells.iter().map(|c| {
+            let a = self.world(c);
             (
                 Point2::new(a.mins.x, a.mins.y),
                 Point2::new(a.maxs.x, a.maxs.y),
@@ -250,8 +289,27 @@ impl Obstacles {
 
     /// The merged obstacle rectangles in cell indices, as `[ix0, iy0, ix1, iy1]` with
     /// exclusive upper bounds, in the same order as [`Obstacles::rects`].
-    pub fn cell_rects(&self) -> &[[usize; 4]] {
-        &self.cells
+    pub fn cell_rects(&self) -> impl ExactSizeIterator<Item = [usize; 4]> + '_ {
+        self.cells.iter().map(|c| c.map(|i| i as usize))
+    }
+
+    /// The least `distance` to a rectangle of BVH leaf `leaf` of a grouped map (`None` for no
+    /// rectangle).
+    fn group_min(&self, leaf: u32, distance: impl Fn(&Aabb) -> f64) -> Option<f64> {
+        let g = leaf as usize;
+        let (a, b) = (*self.starts.get(g)?, *self.starts.get(g + 1)?);
+        let group = self.cells.get(a as usize..b as usize)?;
+        group
+            .iter()
+            .map(|c| distance(&self.world(c)))
+            .reduce(f64::min)
+    }
+
+    /// Rectangle `c` (cell indices) in world coordinates: corners at origin + i · resolution.
+    fn world(&self, c: &[u32; 4]) -> Aabb {
+        let x = |i: u32| self.origin.x + f64::from(i) * self.resolution;
+        let y = |i: u32| self.origin.y + f64::from(i) * self.resolution;
+        Aabb::new(Vector::new(x(c[0]), y(c[1])), Vector::new(x(c[2]), y(c[3])))
     }
 
     /// The exact distance (m) from `p` to the nearest obstacle.
@@ -435,13 +493,11 @@ impl Obstacles {
         if cap <= 0.0 {
             return 0.0;
         }
-        self.bvh
-            .find_best(
-                cap,
-                |node: &BvhNode, _| aabb_point_distance(node.mins(), node.maxs(), p),
-                |leaf, _| Some(self.rects[leaf as usize].distance_to_local_point(p, true)),
-            )
-            .map_or(cap, |(_, d)| d)
+        self.nearest(
+            cap,
+            |node| aabb_point_distance(node.mins(), node.maxs(), p),
+            |a| a.distance_to_local_point(p, true),
+        )
     }
 
     /// `min(distance(conv(pts)), cap)` for 1 to 4 points.
@@ -452,13 +508,32 @@ impl Obstacles {
         }
         // Every point is inside the map here, so all coordinates are bounded.
         let bb = Aabb::from_points(pts.iter().copied());
-        self.bvh
-            .find_best(
-                cap,
-                |node: &BvhNode, _| aabb_aabb_distance(node.mins(), node.maxs(), &bb),
-                |leaf, _| Some(hull_rect_distance(pts, &self.rects[leaf as usize])),
-            )
-            .map_or(cap, |(_, d)| d)
+        self.nearest(
+            cap,
+            |node| aabb_aabb_distance(node.mins(), node.maxs(), &bb),
+            |a| hull_rect_distance(pts, a),
+        )
+    }
+
+    /// `min(cap, least rect_cost over the rectangles)` by a best-first BVH descent, pruned by
+    /// `node_cost` (a lower bound of `rect_cost` over a node's box). One descent per leaf
+    /// layout, so that the one-rectangle leaves of ordinary maps pay nothing for grouping.
+    fn nearest(
+        &self,
+        cap: f64,
+        node_cost: impl Fn(&BvhNode) -> f64,
+        rect_cost: impl Fn(&Aabb) -> f64,
+    ) -> f64 {
+        let node_cost = |node: &BvhNode, _| node_cost(node);
+        let best = if self.starts.is_empty() {
+            self.bvh.find_best(cap, node_cost, |leaf, _| {
+                Some(rect_cost(&self.rects[leaf as usize]))
+            })
+        } else {
+            let group_cost = |leaf, _| self.group_min(leaf, &rect_cost);
+            self.bvh.find_best(cap, node_cost, group_cost)
+        };
+        best.map_or(cap, |(_, d)| d)
     }
 
     /// True if the AABB of `pts` misses the closed map rectangle: the hull is outside the map.
@@ -474,15 +549,17 @@ fn v(p: Point2<f64>) -> Vector {
 }
 
 /// Row runs of blocked cells, merged upward with identical runs of the next row.
-fn merge_blocked(grid: &OccupancyGrid) -> Vec<[usize; 4]> {
+fn merge_blocked(grid: &OccupancyGrid) -> Vec<[u32; 4]> {
+    // Cell indices fit in u32: a map has at most MAX_MAP_CELLS = 2²⁴ cells.
     let (w, h) = (grid.width(), grid.height());
     let cells = grid.cells();
     let mut out = Vec::new();
     // Runs open from the previous row, sorted by x: [x0, x1, y0].
-    let mut open: Vec<[usize; 3]> = Vec::new();
-    let mut next: Vec<[usize; 3]> = Vec::new();
+    let mut open: Vec<[u32; 3]> = Vec::new();
+    let mut next: Vec<[u32; 3]> = Vec::new();
     for iy in 0..h {
         let row = &cells[iy * w..(iy + 1) * w];
+        let iy = iy as u32;
         let mut j = 0;
         let mut ix = 0;
         while ix < w {
@@ -490,11 +567,11 @@ fn merge_blocked(grid: &OccupancyGrid) -> Vec<[usize; 4]> {
                 ix += 1;
                 continue;
             }
-            let x0 = ix;
+            let x0 = ix as u32;
             while ix < w && row[ix] != Occupancy::Free {
                 ix += 1;
             }
-            let x1 = ix;
+            let x1 = ix as u32;
             while j < open.len() && open[j][0] < x0 {
                 let [a, b, y0] = open[j];
                 out.push([a, y0, b, iy]);
@@ -513,8 +590,64 @@ fn merge_blocked(grid: &OccupancyGrid) -> Vec<[usize; 4]> {
         std::mem::swap(&mut open, &mut next);
         next.clear();
     }
-    out.extend(open.iter().map(|&[a, b, y0]| [a, y0, b, h]));
+    out.extend(open.iter().map(|&[a, b, y0]| [a, y0, b, h as u32]));
     out
+}
+
+/// Orders `rects` into BVH leaves and returns them with the leaves' starts (one more than
+/// the leaves). With `group` = 1 every rectangle is a leaf, in the given order, and the
+/// starts are empty. Otherwise
+/// each rectangle larger than [`TILE`] on a side is a leaf of its own (first, in the given
+/// order); the others follow grouped by the tile of their lower-left corner (a stable
+/// counting sort, O(n + tiles)), at most `group` per leaf, so a leaf's bounding box is within
+/// 2 × 2 tiles.
+fn group_by_tile(
+    rects: Vec<[u32; 4]>,
+    width: usize,
+    height: usize,
+    group: usize,
+) -> (Vec<[u32; 4]>, Vec<u32>) {
+    if group <= 1 {
+        return (rects, Vec::new());
+    }
+    let small = |c: &[u32; 4]| c[2] - c[0] <= TILE && c[3] - c[1] <= TILE;
+    let tiles_x = width.div_ceil(TILE as usize);
+    let tiles = tiles_x * height.div_ceil(TILE as usize);
+    let tile = |c: &[u32; 4]| (c[1] / TILE) as usize * tiles_x + (c[0] / TILE) as usize;
+    // next[t]: where the next small rectangle of tile t goes, after the large ones.
+    let mut next = vec![0u32; tiles + 1];
+    for c in rects.iter().filter(|c| small(c)) {
+        next[tile(c) + 1] += 1;
+    }
+    let large = rects.len() as u32 - next.iter().sum::<u32>();
+    next[0] = large;
+    for t in 1..=tiles {
+        next[t] += next[t - 1];
+    }
+    // After the pass, next[t] is where tile t's rectangles end.
+    let mut ordered = vec![[0u32; 4]; rects.len()];
+    let mut starts = Vec::with_capacity(large as usize + 1 + rects.len() / group + tiles);
+    let mut k = 0;
+    for c in rects {
+        if small(&c) {
+            let t = tile(&c);
+            ordered[next[t] as usize] = c;
+            next[t] += 1;
+        } else {
+            ordered[k] = c;
+            starts.push(k as u32);
+            k += 1;
+        }
+    }
+    let mut from = large;
+    for &end in &next[..tiles] {
+        while from < end {
+            starts.push(from);
+            from = (from + group as u32).min(end);
+        }
+    }
+    starts.push(ordered.len() as u32);
+    (ordered, starts)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1103,7 +1236,10 @@ mod tests {
         let free = OccupancyGrid::filled(5, 4, 1.0, o, Occupancy::Free).unwrap();
         assert_eq!(Obstacles::new(&free).rect_count(), 0);
         let full = OccupancyGrid::filled(5, 4, 1.0, o, Occupancy::Unknown).unwrap();
-        assert_eq!(Obstacles::new(&full).cell_rects(), &[[0, 0, 5, 4]]);
+        assert_eq!(
+            Obstacles::new(&full).cell_rects().collect::<Vec<_>>(),
+            [[0, 0, 5, 4]]
+        );
         // An L: column x = 0 for all rows plus the bottom row → 2 rectangles.
         let mut g =
             OccupancyGrid::filled(4, 3, 0.5, Point2::new(1.0, 2.0), Occupancy::Free).unwrap();
@@ -1114,9 +1250,64 @@ mod tests {
             g.set(ix, 0, Occupancy::Occupied);
         }
         let obs = Obstacles::new(&g);
-        assert_eq!(obs.cell_rects(), &[[0, 0, 4, 1], [0, 1, 1, 3]]);
+        assert_eq!(
+            obs.cell_rects().collect::<Vec<_>>(),
+            [[0, 0, 4, 1], [0, 1, 1, 3]]
+        );
         let (lo, hi) = obs.rects().nth(1).unwrap();
         assert_eq!((lo, hi), (Point2::new(1.0, 2.5), Point2::new(1.5, 3.5)));
+    }
+
+    #[test]
+    fn noisy_maps_group_into_small_leaves_with_exact_distances() {
+        // A 37 × 29 checkerboard (every pixel its own rectangle) with a long wall across
+        // row 20 and a 10 × 3 block: 5 tiles by 4, the edge tiles partial.
+        let (w, h) = (37, 29);
+        let bits: Vec<bool> = (0..w * h)
+            .map(|i| {
+                let (x, y) = (i % w, i / w);
+                y == 20
+                    || ((20..30).contains(&x) && y < 3)
+                    || (y != 19 && y != 21 && (x + y) % 2 == 0)
+            })
+            .collect();
+        let g = grid_from(w, h, 0.25, (-1.0, 3.0), &bits);
+        let obs = Obstacles::with_leaves_of(&g, merge_blocked(&g), GROUP);
+        let (starts, cells) = (&obs.starts, &obs.cells);
+        assert_eq!(
+            (starts[0], *starts.last().unwrap()),
+            (0, cells.len() as u32)
+        );
+        for leaf in 0..starts.len() - 1 {
+            let group = &cells[starts[leaf] as usize..starts[leaf + 1] as usize];
+            assert!(!group.is_empty() && group.len() <= GROUP);
+            let tile = |c: &[u32; 4]| [c[0] / TILE, c[1] / TILE];
+            let large = group
+                .iter()
+                .any(|c| c[2] - c[0] > TILE || c[3] - c[1] > TILE);
+            if large {
+                assert_eq!(group.len(), 1, "a large rectangle is a leaf of its own");
+            } else {
+                assert!(
+                    group.iter().all(|c| tile(c) == tile(&group[0])),
+                    "leaf {leaf}"
+                );
+            }
+        }
+        // Large: the wall (37 × 1) and the block's three rows, which do not merge upward
+        // because each row's run takes in a different checkerboard pixel beside the block.
+        let large = cells.iter().filter(|c| c[2] - c[0] > TILE).count();
+        assert_eq!(large, 4);
+        assert!(starts.len() - 1 <= large + cells.len().div_ceil(GROUP) + 20);
+        for i in 0..400 {
+            let p = map_point(
+                &g,
+                (i % 23) as f64 / 22.0 * 1.2 - 0.1,
+                (i / 23) as f64 / 17.0,
+            );
+            let (d, want) = (obs.distance(p), brute_distance(&g, p));
+            assert!((d - want).abs() < 1e-12, "{p:?}: {d} vs {want}");
+        }
     }
 
     proptest! {
@@ -1126,7 +1317,7 @@ mod tests {
         fn merged_rects_are_exactly_the_blocked_pixels(g in arb_grid()) {
             let obs = Obstacles::new(&g);
             let mut cover = vec![0u32; g.width() * g.height()];
-            for &[x0, y0, x1, y1] in obs.cell_rects() {
+            for [x0, y0, x1, y1] in obs.cell_rects() {
                 prop_assert!(x0 < x1 && x1 <= g.width() && y0 < y1 && y1 <= g.height());
                 for iy in y0..y1 {
                     for ix in x0..x1 {
@@ -1140,7 +1331,7 @@ mod tests {
                     prop_assert_eq!(cover[iy * g.width() + ix], want, "cell {} {}", ix, iy);
                 }
             }
-            for ((lo, hi), &[x0, y0, x1, y1]) in obs.rects().zip(obs.cell_rects()) {
+            for ((lo, hi), [x0, y0, x1, y1]) in obs.rects().zip(obs.cell_rects()) {
                 prop_assert_eq!([lo.x, lo.y], [pixel_rect(&g, x0, y0)[0], pixel_rect(&g, x0, y0)[1]]);
                 prop_assert_eq!([hi.x, hi.y], [pixel_rect(&g, x1 - 1, y1 - 1)[2], pixel_rect(&g, x1 - 1, y1 - 1)[3]]);
             }
@@ -1152,10 +1343,13 @@ mod tests {
             pts in proptest::collection::vec((-0.2..1.2f64, -0.2..1.2f64), 20),
         ) {
             let obs = Obstacles::new(&g);
+            let grouped = Obstacles::with_leaves_of(&g, merge_blocked(&g), GROUP);
             for (fx, fy) in pts {
                 let p = map_point(&g, fx, fy);
-                let (d, want) = (obs.distance(p), brute_distance(&g, p));
-                prop_assert!((d - want).abs() < 1e-12, "{:?}: {} vs {}", p, d, want);
+                let want = brute_distance(&g, p);
+                for d in [obs.distance(p), grouped.distance(p)] {
+                    prop_assert!((d - want).abs() < 1e-12, "{:?}: {} vs {}", p, d, want);
+                }
             }
             // Pixel centres: 0 on blocked pixels.
             for iy in 0..g.height() {
@@ -1173,10 +1367,13 @@ mod tests {
             r in 0.05..1.0f64,
         ) {
             let obs = Obstacles::new(&g);
+            let grouped = Obstacles::with_leaves_of(&g, merge_blocked(&g), GROUP);
             for (ax, ay, bx, by) in segs {
                 let (a, b) = (map_point(&g, ax, ay), map_point(&g, bx, by));
                 let (d, want) = (obs.segment_distance(a, b), brute_segment_distance(&g, a, b));
                 prop_assert!((d - want).abs() < 1e-9, "{:?} {:?}: {} vs {}", a, b, d, want);
+                let dg = grouped.segment_distance(a, b);
+                prop_assert!((dg - want).abs() < 1e-9, "grouped {:?} {:?}: {} vs {}", a, b, dg, want);
                 let clear = obs.segment_clear(a, b, r).unwrap();
                 prop_assert_eq!(clear, d >= r - TOUCH_TOLERANCE);
                 // A point segment is a point query.
@@ -1193,7 +1390,8 @@ mod tests {
             use parry2d_f64::shape::{ConvexPolygon, Cuboid};
             let pts: Vec<Vector> = quad.iter().map(|&(x, y)| v(map_point(&g, x, y))).collect();
             let Some(poly) = ConvexPolygon::from_convex_hull(&pts) else { return Ok(()) };
-            for rect in &Obstacles::new(&g).rects {
+            let obs = Obstacles::new(&g);
+            for rect in &obs.cells.iter().map(|c| obs.world(c)).collect::<Vec<_>>() {
                 let cuboid = Cuboid::new(rect.half_extents());
                 let want = parry2d_f64::query::distance(
                     &Pose::IDENTITY, &poly, &Pose::from_translation(rect.center()), &cuboid,
