@@ -13,6 +13,7 @@ use c2path::{
     Sample,
 };
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
@@ -232,6 +233,9 @@ fn thinned(samples: &[Sample], min: f64) -> Vec<&Sample> {
 }
 
 type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
+/// A chart of f64 × f64 on an [`Area`].
+type Chart<'a, 'b> =
+    ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 fn draw_header(area: &Area, scene: &Scene, kmax: f64) -> Result<(), String> {
     area.draw_text(&scene.title, &font(22.0), (14, 8))
@@ -480,13 +484,57 @@ fn draw_map(
     Ok(())
 }
 
-fn draw_kappa(area: &Area, scene: &Scene) -> Result<(), String> {
-    let smax = scene
+/// The longest path of the scene's tracks (m), at least 1 µm.
+fn longest_path(scene: &Scene) -> f64 {
+    scene
         .tracks
         .iter()
         .map(|t| t.plan.samples.last().map_or(0.0, |s| s.s))
         .fold(0.0_f64, f64::max)
-        .max(1e-6);
+        .max(1e-6)
+}
+
+/// A track's colour: blue when it is alone, else its method's.
+fn track_colour(t: &Track, single: bool) -> RGBColor {
+    if single {
+        RGBColor(40, 80, 200)
+    } else {
+        method_colour(&t.name)
+    }
+}
+
+/// A chart over arc length `0..smax` with its grid drawn: the frame of the κ and speed panels.
+fn along_path_chart<'a, 'b>(
+    area: &'a Area<'b>,
+    caption: String,
+    smax: f64,
+    y: std::ops::Range<f64>,
+    y_desc: &str,
+) -> Result<Chart<'a, 'b>, String> {
+    let mut chart = ChartBuilder::on(area)
+        .margin(12)
+        .margin_top(8)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .caption(caption, font(17.0))
+        .build_cartesian_2d(0.0..smax, y)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("arc length s (m)")
+        .y_desc(y_desc)
+        .label_style(font(14.0))
+        .axis_desc_style(font(15.0))
+        .max_light_lines(1)
+        .light_line_style(RGBColor(245, 245, 245))
+        .bold_line_style(RGBColor(220, 220, 220))
+        .draw()
+        .map_err(err)?;
+    Ok(chart)
+}
+
+fn draw_kappa(area: &Area, scene: &Scene) -> Result<(), String> {
+    let smax = longest_path(scene);
     let single = scene.tracks.len() == 1;
     // The y range: everything, unless one method's spikes are more than twice as high as
     // every other's; then the others set the scale and the spikes are clipped (and said so).
@@ -517,25 +565,7 @@ fn draw_kappa(area: &Area, scene: &Scene) -> Result<(), String> {
         }
         None => "curvature along the path".to_owned(),
     };
-    let mut chart = ChartBuilder::on(area)
-        .margin(12)
-        .margin_top(8)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .caption(caption, font(17.0))
-        .build_cartesian_2d(0.0..smax, -k..k)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc("arc length s (m)")
-        .y_desc("κ (1/m)")
-        .label_style(font(14.0))
-        .axis_desc_style(font(15.0))
-        .max_light_lines(1)
-        .light_line_style(RGBColor(245, 245, 245))
-        .bold_line_style(RGBColor(220, 220, 220))
-        .draw()
-        .map_err(err)?;
+    let mut chart = along_path_chart(area, caption, smax, -k..k, "κ (1/m)")?;
     if single {
         // Where the clearance is violated: shaded bands.
         for t in &scene.tracks {
@@ -553,11 +583,7 @@ fn draw_kappa(area: &Area, scene: &Scene) -> Result<(), String> {
         ))
         .map_err(err)?;
     for t in &scene.tracks {
-        let colour = if single {
-            RGBColor(40, 80, 200)
-        } else {
-            method_colour(&t.name)
-        };
+        let colour = track_colour(t, single);
         let label = format!(
             "{}: length {:.2} m, max |κ| {:.2} 1/m",
             t.name, t.plan.length, t.plan.max_abs_curvature
@@ -588,12 +614,7 @@ fn draw_kappa(area: &Area, scene: &Scene) -> Result<(), String> {
 }
 
 fn draw_speed(area: &Area, scene: &Scene) -> Result<(), String> {
-    let smax = scene
-        .tracks
-        .iter()
-        .map(|t| t.plan.samples.last().map_or(0.0, |s| s.s))
-        .fold(0.0_f64, f64::max)
-        .max(1e-6);
+    let smax = longest_path(scene);
     let vmax = scene
         .tracks
         .iter()
@@ -610,33 +631,11 @@ fn draw_speed(area: &Area, scene: &Scene) -> Result<(), String> {
         })
         .collect();
     let caption = format!("time-optimal speed; travel time: {}", times.join(", "));
-    let mut chart = ChartBuilder::on(area)
-        .margin(12)
-        .margin_top(8)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .caption(caption, font(17.0))
-        .build_cartesian_2d(0.0..smax, 0.0..vmax * 1.15)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc("arc length s (m)")
-        .y_desc("v (m/s)")
-        .label_style(font(14.0))
-        .axis_desc_style(font(15.0))
-        .max_light_lines(1)
-        .light_line_style(RGBColor(245, 245, 245))
-        .bold_line_style(RGBColor(220, 220, 220))
-        .draw()
-        .map_err(err)?;
+    let mut chart = along_path_chart(area, caption, smax, 0.0..vmax * 1.15, "v (m/s)")?;
     let single = scene.tracks.len() == 1;
     for t in &scene.tracks {
         let Some(p) = t.profile else { continue };
-        let colour = if single {
-            RGBColor(40, 80, 200)
-        } else {
-            method_colour(&t.name)
-        };
+        let colour = track_colour(t, single);
         chart
             .draw_series(LineSeries::new(
                 t.plan.samples.iter().zip(&p.v).map(|(s, &v)| (s.s, v)),

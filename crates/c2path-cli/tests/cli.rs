@@ -130,20 +130,25 @@ fn blocked_start_exits_3() {
             "..........",
         ]),
     );
-    let out = c2path(&[
+    let out = plan_tiny(&map, "0.5,0.45,0", "0.9,0.1,0");
+    assert_eq!(out.status.code(), Some(3));
+    assert!(stderr_line(&out).contains("start"));
+}
+
+/// `c2path plan MAP` on a map of 0.1 m pixels for a robot of radius 0.05 m.
+fn plan_tiny(map: &str, start: &str, goal: &str) -> Output {
+    c2path(&[
         "plan",
-        &map,
+        map,
         "--resolution",
         "0.1",
         "--robot-radius",
         "0.05",
         "--start",
-        "0.5,0.45,0",
+        start,
         "--goal",
-        "0.9,0.1,0",
-    ]);
-    assert_eq!(out.status.code(), Some(3));
-    assert!(stderr_line(&out).contains("start"));
+        goal,
+    ])
 }
 
 #[test]
@@ -158,18 +163,7 @@ fn unreachable_goal_exits_3() {
             "....#....",
         ]),
     );
-    let out = c2path(&[
-        "plan",
-        &map,
-        "--resolution",
-        "0.1",
-        "--robot-radius",
-        "0.05",
-        "--start",
-        "0.15,0.25,0",
-        "--goal",
-        "0.75,0.25,0",
-    ]);
+    let out = plan_tiny(&map, "0.15,0.25,0", "0.75,0.25,0");
     assert_eq!(out.status.code(), Some(3));
     assert!(stderr_line(&out).contains("no path"));
 }
