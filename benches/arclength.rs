@@ -6,7 +6,6 @@
 //! gives the same bound on the total. The setup checks that all three totals agree.
 
 use std::hint::black_box;
-use std::time::Duration;
 
 use c2path::nalgebra::Point2;
 use c2path::{ArcLengthTable, Spline, segment_length};
@@ -52,10 +51,7 @@ fn kurbo_segments(s: &Spline) -> Vec<CubicBez> {
 
 fn bench_arclength(c: &mut Criterion<ThreadCpu>) {
     let sizes = [1usize, 10, 100, 1_000, 10_000];
-    let mut group = c.benchmark_group("arclength/total");
-    group.sample_size(20);
-    group.warm_up_time(Duration::from_secs(1));
-    group.measurement_time(Duration::from_secs(2));
+    let mut group = cpu::group(c, "arclength/total", 20, 2);
     for n in sizes {
         let s = spline(n);
         let ks = kurbo_segments(&s);
@@ -94,10 +90,7 @@ fn bench_arclength(c: &mut Criterion<ThreadCpu>) {
     group.finish();
 
     // s → u: 1000 evenly spaced lengths per iteration, on tables of growing size.
-    let mut group = c.benchmark_group("arclength/locate");
-    group.sample_size(20);
-    group.warm_up_time(Duration::from_secs(1));
-    group.measurement_time(Duration::from_secs(2));
+    let mut group = cpu::group(c, "arclength/locate", 20, 2);
     group.throughput(Throughput::Elements(1000));
     for n in sizes {
         let table = ArcLengthTable::new(&spline(n), ACCURACY).unwrap();

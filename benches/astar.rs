@@ -19,7 +19,6 @@
 
 use std::collections::BTreeMap;
 use std::hint::black_box;
-use std::time::Duration;
 
 use c2path::{
     SearchAlgorithm, SearchLattice, Searcher, load_movingai_map, load_scenarios, movingai_cell,
@@ -246,11 +245,8 @@ fn bench_astar(c: &mut Criterion<ThreadCpu>) {
             serde_json::json!({ "queries": n, "expanded": expanded, "grid_pathfinding_same_length": jps_same }),
         );
 
-        let mut group = c.benchmark_group(format!("astar/{}", case.name));
+        let mut group = cpu::group(c, format!("astar/{}", case.name), 10, 3);
         group.throughput(Throughput::Elements(n as u64));
-        group.sample_size(10);
-        group.warm_up_time(Duration::from_secs(1));
-        group.measurement_time(Duration::from_secs(3));
         for algorithm in [SearchAlgorithm::AStar, SearchAlgorithm::Jps] {
             group.bench_function(format!("c2path-{}", algorithm.name()), |bench| {
                 let mut search = Searcher::new(&case.lattice);

@@ -3,7 +3,6 @@
 //! case for its size, a 2048² checkerboard.
 
 use std::hint::black_box;
-use std::time::Duration;
 
 use c2path::nalgebra::Point2;
 use c2path::{
@@ -30,10 +29,7 @@ fn bench_clearance(c: &mut Criterion<ThreadCpu>) {
         _ => Occupancy::Free,
     });
     let board = OccupancyGrid::new(n, n, 0.05, Point2::origin(), squares.collect()).unwrap();
-    let mut group = c.benchmark_group("clearance/build");
-    group.sample_size(10);
-    group.warm_up_time(Duration::from_secs(1));
-    group.measurement_time(Duration::from_secs(3));
+    let mut group = cpu::group(c, "clearance/build", 10, 3);
     for (name, grid) in [
         ("maze", &maze),
         ("maze512", &big),
@@ -79,10 +75,7 @@ fn bench_clearance(c: &mut Criterion<ThreadCpu>) {
             )
         })
         .collect();
-    let mut group = c.benchmark_group("clearance/check");
-    group.sample_size(10);
-    group.warm_up_time(Duration::from_secs(1));
-    group.measurement_time(Duration::from_secs(3));
+    let mut group = cpu::group(c, "clearance/check", 10, 3);
     for (name, obstacles, curves, r) in [
         ("maze", planner.obstacles(), &maze_curves, 0.2),
         ("maze512", big_planner.obstacles(), &big_curves, 0.5),
@@ -100,10 +93,7 @@ fn bench_clearance(c: &mut Criterion<ThreadCpu>) {
     }
     group.finish();
     // The same curves, one Bezier segment per check: the per-segment cost.
-    let mut group = c.benchmark_group("clearance/segment");
-    group.sample_size(10);
-    group.warm_up_time(Duration::from_secs(1));
-    group.measurement_time(Duration::from_secs(3));
+    let mut group = cpu::group(c, "clearance/segment", 10, 3);
     for (name, obstacles, curves, r) in [
         ("maze", planner.obstacles(), &maze_curves, 0.2),
         ("maze512", big_planner.obstacles(), &big_curves, 0.5),

@@ -8,13 +8,10 @@
 //! much of the 10⁶ case is the memory traffic of the output alone.
 
 use std::hint::black_box;
-use std::time::Duration;
 
 use c2path::nalgebra::{DMatrix, Point2, Vector2};
 use c2path::{CubicBezier, Spline};
-use criterion::{
-    BenchmarkGroup, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main,
-};
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 
 #[path = "support/cpu.rs"]
 mod cpu;
@@ -62,21 +59,8 @@ fn dense_fit(p: &[Point2<f64>], sh: f64, gh: f64) -> Vec<CubicBezier> {
         .collect()
 }
 
-/// A group with `samples` samples, 1 s of warm-up and 3 s of measurement.
-fn timed_group<'a>(
-    c: &'a mut Criterion<ThreadCpu>,
-    name: &str,
-    samples: usize,
-) -> BenchmarkGroup<'a, ThreadCpu> {
-    let mut group = c.benchmark_group(name);
-    group.sample_size(samples);
-    group.warm_up_time(Duration::from_secs(1));
-    group.measurement_time(Duration::from_secs(3));
-    group
-}
-
 fn bench_fit(c: &mut Criterion<ThreadCpu>) {
-    let mut group = timed_group(c, "fit/tridiagonal", 20);
+    let mut group = cpu::group(c, "fit/tridiagonal", 20, 3);
     // The degenerate case: two anchors, one segment, no system to solve.
     for n in [2usize, 100, 1_000, 10_000, 100_000, 1_000_000] {
         let a = anchors(n);
@@ -89,7 +73,7 @@ fn bench_fit(c: &mut Criterion<ThreadCpu>) {
 
     // The same fits into one reused spline (`Spline::refit`), as a re-plan loop does: no
     // fresh output pages, so what is left is the solve itself.
-    let mut group = timed_group(c, "fit/refit", 20);
+    let mut group = cpu::group(c, "fit/refit", 20, 3);
     for n in [100usize, 1_000, 10_000, 100_000, 1_000_000] {
         let a = anchors(n);
         let mut spline = Spline::fit(&a, 0.3, -0.2).unwrap();
@@ -103,7 +87,7 @@ fn bench_fit(c: &mut Criterion<ThreadCpu>) {
     // The floor any fit with this output pays: the same n − 1 segments written from the
     // anchors into reused storage, with no system solved (the memory traffic of `refit`
     // without its arithmetic). Above the caches, `refit` can be no faster than this.
-    let mut group = timed_group(c, "fit/output-floor", 20);
+    let mut group = cpu::group(c, "fit/output-floor", 20, 3);
     for n in [100usize, 1_000, 10_000, 100_000, 1_000_000] {
         let a = anchors(n);
         let mut out: Vec<CubicBezier> = Vec::with_capacity(n);
@@ -122,7 +106,7 @@ fn bench_fit(c: &mut Criterion<ThreadCpu>) {
     }
     group.finish();
 
-    let mut group = timed_group(c, "fit/dense-lu", 10);
+    let mut group = cpu::group(c, "fit/dense-lu", 10, 3);
     for n in [10usize, 100, 1_000] {
         let a = anchors(n);
         // Same curve as the tridiagonal fit.

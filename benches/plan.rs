@@ -2,7 +2,6 @@
 //! web playground runs on every edit (its budget is 4 ms per re-plan in wasm).
 
 use std::hint::black_box;
-use std::time::Duration;
 
 use c2path::{Method, PlanOptions, Planner};
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -14,10 +13,7 @@ use cpu::ThreadCpu;
 
 fn bench_plan(c: &mut Criterion<ThreadCpu>) {
     let (grid, settings) = c2path_suite::maze();
-    let mut group = c.benchmark_group("plan/maze");
-    group.sample_size(30);
-    group.warm_up_time(Duration::from_secs(1));
-    group.measurement_time(Duration::from_secs(3));
+    let mut group = cpu::group(c, "plan/maze", 30, 3);
     group.bench_function("planner-new", |b| {
         b.iter(|| Planner::new(black_box(grid.clone())))
     });

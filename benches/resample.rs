@@ -2,7 +2,6 @@
 //! plan's arc-length sampler, for curves of growing length; throughput in output points.
 
 use std::hint::black_box;
-use std::time::Duration;
 
 use c2path::nalgebra::Point2;
 use c2path::{ArcLengthTable, DEFAULT_ACCURACY, Spline, equidistant_points, reproduce, sample};
@@ -30,10 +29,7 @@ fn waypoints(n: usize) -> Vec<Point2<f64>> {
 
 fn bench_resample(c: &mut Criterion<ThreadCpu>) {
     let h = 0.8; // the paper's h = 4r for r = 0.2 m
-    let mut group = c.benchmark_group("resample");
-    group.sample_size(20);
-    group.warm_up_time(Duration::from_secs(1));
-    group.measurement_time(Duration::from_secs(2));
+    let mut group = cpu::group(c, "resample", 20, 2);
     for n in [10usize, 100, 1_000, 10_000] {
         let w = waypoints(n);
         let first = Spline::fit(&w, 0.0, 0.0).unwrap();

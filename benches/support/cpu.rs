@@ -41,6 +41,20 @@ impl Measurement for ThreadCpu {
     }
 }
 
+/// A benchmark group with `samples` samples, 1 s of warm-up and `seconds` of measurement.
+pub fn group<'a>(
+    c: &'a mut criterion::Criterion<ThreadCpu>,
+    name: impl Into<String>,
+    samples: usize,
+    seconds: u64,
+) -> criterion::BenchmarkGroup<'a, ThreadCpu> {
+    let mut group = c.benchmark_group(name);
+    group.sample_size(samples);
+    group.warm_up_time(Duration::from_secs(1));
+    group.measurement_time(Duration::from_secs(seconds));
+    group
+}
+
 /// The criterion configuration of every bench here.
 pub fn config() -> criterion::Criterion<ThreadCpu> {
     criterion::Criterion::default().with_measurement(ThreadCpu)

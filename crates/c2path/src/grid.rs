@@ -299,7 +299,8 @@ impl OccupancyGrid {
     }
 }
 
-fn check_dimensions(width: usize, height: usize) -> Result<()> {
+/// [`Error::EmptyMap`] for a zero dimension, [`Error::MapTooLarge`] past [`MAX_MAP_CELLS`].
+pub(crate) fn check_dimensions(width: usize, height: usize) -> Result<()> {
     if width == 0 || height == 0 {
         return Err(Error::EmptyMap {
             reason: "width and height must be at least 1",

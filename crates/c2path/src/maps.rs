@@ -9,7 +9,7 @@ use std::path::Path;
 use nalgebra::Point2;
 
 use crate::error::{Error, Result};
-use crate::grid::{MAX_MAP_CELLS, Occupancy, OccupancyGrid, Thresholds};
+use crate::grid::{MAX_MAP_CELLS, Occupancy, OccupancyGrid, Thresholds, check_dimensions};
 
 /// The largest map or scenario file the loaders read (64 MiB).
 pub const MAX_FILE_BYTES: u64 = 64 << 20;
@@ -107,13 +107,7 @@ pub(crate) fn decode_bounded(bytes: &[u8]) -> Result<image::DynamicImage> {
     limits.max_alloc = Some(MAX_MAP_CELLS as u64 * 8);
     reader.limits(limits.clone());
     let (w, h) = reader.into_dimensions().map_err(bad)?;
-    let cells = u128::from(w) * u128::from(h);
-    if cells > MAX_MAP_CELLS as u128 {
-        return Err(Error::MapTooLarge {
-            cells,
-            limit: MAX_MAP_CELLS,
-        });
-    }
+    check_dimensions(w as usize, h as usize)?;
     let mut reader = image::ImageReader::new(Cursor::new(bytes))
         .with_guessed_format()
         .map_err(|e| Error::BadMap {
@@ -182,18 +176,8 @@ pub fn parse_movingai_map(text: &str) -> Result<OccupancyGrid> {
     let height = number(2, header(2, "height")?)?;
     let width = number(3, header(3, "width")?)?;
     header(4, "map")?;
-    if width == 0 || height == 0 {
-        return Err(Error::EmptyMap {
-            reason: "width and height must be at least 1",
-        });
-    }
-    let cells = width as u128 * height as u128;
-    if cells > MAX_MAP_CELLS as u128 {
-        return Err(Error::MapTooLarge {
-            cells,
-            limit: MAX_MAP_CELLS,
-        });
-    }
+    // Before the rows are read: a huge header must not size any allocation.
+    check_dimensions(width, height)?;
     let mut rows: Vec<Vec<Occupancy>> = Vec::with_capacity(height);
     for (k, line) in lines.by_ref().take(height).enumerate() {
         let n = k + 5;
