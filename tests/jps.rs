@@ -3,8 +3,8 @@
 
 use c2path::nalgebra::Point2;
 use c2path::{
-    Error, LatticePath, Occupancy, OccupancyGrid, SearchLattice, Searcher, load_movingai_map,
-    load_scenarios, movingai_cell,
+    Error, LatticePath, OccupancyGrid, SearchLattice, Searcher, load_movingai_map, load_scenarios,
+    movingai_cell,
 };
 use c2path_suite::data;
 use proptest::prelude::*;
@@ -42,20 +42,8 @@ fn arb_grid() -> impl Strategy<Value = (OccupancyGrid, Vec<usize>)> {
             )
         })
         .prop_map(|((w, h), blocked, picks)| {
-            let cells = blocked
-                .into_iter()
-                .map(|b| {
-                    if b {
-                        Occupancy::Occupied
-                    } else {
-                        Occupancy::Free
-                    }
-                })
-                .collect();
-            (
-                OccupancyGrid::new(w, h, 1.0, Point2::origin(), cells).unwrap(),
-                picks,
-            )
+            let grid = OccupancyGrid::from_blocked(w, h, 1.0, Point2::origin(), blocked);
+            (grid.unwrap(), picks)
         })
 }
 
@@ -100,16 +88,8 @@ fn wide_grids_cross_word_boundaries() {
     for round in 0..40 {
         let (w, h) = (60 + (rand() % 150) as usize, 60 + (rand() % 150) as usize);
         let density = [0.0, 0.02, 0.1, 0.3][round % 4];
-        let cells = (0..w * h)
-            .map(|_| {
-                if (rand() % 1000) as f64 / 1000.0 < density {
-                    Occupancy::Occupied
-                } else {
-                    Occupancy::Free
-                }
-            })
-            .collect();
-        let grid = OccupancyGrid::new(w, h, 0.5, Point2::new(-3.0, 2.0), cells).unwrap();
+        let blocked = (0..w * h).map(|_| (rand() % 1000) as f64 / 1000.0 < density);
+        let grid = OccupancyGrid::from_blocked(w, h, 0.5, Point2::new(-3.0, 2.0), blocked).unwrap();
         let lat = SearchLattice::point_robot(&grid);
         let mut search = Searcher::new(&lat);
         for _ in 0..25 {
@@ -148,20 +128,8 @@ fn window_lattice_and_trivial_queries() {
         "......##......",
         "..............",
     ];
-    let cells = rows
-        .iter()
-        .rev()
-        .flat_map(|r| {
-            r.chars().map(|c| {
-                if c == '#' {
-                    Occupancy::Occupied
-                } else {
-                    Occupancy::Free
-                }
-            })
-        })
-        .collect();
-    let grid = OccupancyGrid::new(14, 8, 0.1, Point2::origin(), cells).unwrap();
+    let blocked = rows.iter().rev().flat_map(|r| r.chars().map(|c| c == '#'));
+    let grid = OccupancyGrid::from_blocked(14, 8, 0.1, Point2::origin(), blocked).unwrap();
     let lat = SearchLattice::new(&grid, 0.1, 0.1).unwrap();
     let mut search = Searcher::new(&lat);
     let (nx, ny) = lat.dimensions();

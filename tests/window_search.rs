@@ -5,7 +5,7 @@
 use std::collections::BinaryHeap;
 
 use c2path::nalgebra::Point2;
-use c2path::{Error, Occupancy, OccupancyGrid, SearchLattice, Searcher};
+use c2path::{Error, OccupancyGrid, SearchLattice, Searcher};
 use proptest::prelude::*;
 
 /// Feasibility straight from the definition: window (i, j) covers cells i..i+k × j..j+k; a
@@ -106,17 +106,7 @@ fn arb_case() -> impl Strategy<Value = (OccupancyGrid, f64, f64, Vec<usize>)> {
             )
         })
         .prop_map(|((w, h), blocked, (r, c), picks)| {
-            let cells = blocked
-                .into_iter()
-                .map(|b| {
-                    if b {
-                        Occupancy::Occupied
-                    } else {
-                        Occupancy::Free
-                    }
-                })
-                .collect();
-            let g = OccupancyGrid::new(w, h, 0.1, Point2::origin(), cells).unwrap();
+            let g = OccupancyGrid::from_blocked(w, h, 0.1, Point2::origin(), blocked).unwrap();
             (g, r, c, picks)
         })
 }

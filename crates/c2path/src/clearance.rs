@@ -1193,17 +1193,8 @@ mod tests {
     }
 
     fn grid_from(w: usize, h: usize, res: f64, origin: (f64, f64), bits: &[bool]) -> OccupancyGrid {
-        let cells = bits
-            .iter()
-            .map(|&b| {
-                if b {
-                    Occupancy::Occupied
-                } else {
-                    Occupancy::Free
-                }
-            })
-            .collect();
-        OccupancyGrid::new(w, h, res, Point2::new(origin.0, origin.1), cells).unwrap()
+        let origin = Point2::new(origin.0, origin.1);
+        OccupancyGrid::from_blocked(w, h, res, origin, bits.iter().copied()).unwrap()
     }
 
     fn arb_grid() -> impl Strategy<Value = OccupancyGrid> {

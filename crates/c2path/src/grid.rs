@@ -185,6 +185,31 @@ impl OccupancyGrid {
         )
     }
 
+    /// A grid from one flag per cell, bottom row first (`blocked[iy * width + ix]`): `true`
+    /// is [`Occupancy::Occupied`], `false` is [`Occupancy::Free`].
+    ///
+    /// # Errors
+    /// As [`OccupancyGrid::new`]; [`Error::BadMap`] if `blocked` does not yield exactly
+    /// `width × height` flags (it is read no further than one past that).
+    pub fn from_blocked(
+        width: usize,
+        height: usize,
+        resolution: f64,
+        origin: Point2<f64>,
+        blocked: impl IntoIterator<Item = bool>,
+    ) -> Result<Self> {
+        check_dimensions(width, height)?;
+        let cells = blocked
+            .into_iter()
+            .take(width * height + 1)
+            .map(|b| match b {
+                true => Occupancy::Occupied,
+                false => Occupancy::Free,
+            })
+            .collect();
+        Self::new(width, height, resolution, origin, cells)
+    }
+
     /// A grid from 8-bit luma pixels in **image order** (row 0 is the top row), classified
     /// with `thresholds` (map_server's trinary mode).
     ///
@@ -381,5 +406,23 @@ mod tests {
             OccupancyGrid::new(3, 3, 1.0, o, vec![Occupancy::Free; 8]),
             Err(Error::BadMap { .. })
         ));
+        // Flags: too few, too many (an endless iterator is read one past the cells).
+        for n in [8, 10] {
+            let flags = std::iter::repeat_n(false, n);
+            let bad = OccupancyGrid::from_blocked(3, 3, 1.0, o, flags);
+            assert!(matches!(bad, Err(Error::BadMap { .. })), "{n}");
+        }
+        let endless = OccupancyGrid::from_blocked(3, 3, 1.0, o, std::iter::repeat(true));
+        assert!(matches!(endless, Err(Error::BadMap { .. })));
+    }
+
+    #[test]
+    fn blocked_flags_are_cells_bottom_row_first() {
+        let flags = [true, false, false, false, false, true];
+        let g = OccupancyGrid::from_blocked(3, 2, 0.5, Point2::new(1.0, 2.0), flags).unwrap();
+        assert_eq!((g.width(), g.height(), g.resolution()), (3, 2, 0.5));
+        assert_eq!(g.get(0, 0), Some(Occupancy::Occupied));
+        assert_eq!(g.get(2, 1), Some(Occupancy::Occupied));
+        assert_eq!(g.free_count(), 4);
     }
 }

@@ -1286,25 +1286,11 @@ impl SummedArea {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::grid::Occupancy;
 
     fn grid(rows: &[&str], res: f64) -> OccupancyGrid {
-        let h = rows.len();
-        let w = rows[0].len();
-        let cells = rows
-            .iter()
-            .rev()
-            .flat_map(|r| {
-                r.chars().map(|c| {
-                    if c == '#' {
-                        Occupancy::Occupied
-                    } else {
-                        Occupancy::Free
-                    }
-                })
-            })
-            .collect();
-        OccupancyGrid::new(w, h, res, Point2::origin(), cells).unwrap()
+        let blocked = rows.iter().rev().flat_map(|r| r.chars().map(|c| c == '#'));
+        OccupancyGrid::from_blocked(rows[0].len(), rows.len(), res, Point2::origin(), blocked)
+            .unwrap()
     }
 
     #[test]
