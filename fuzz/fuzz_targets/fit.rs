@@ -10,20 +10,10 @@ use c2path::{ArcLengthTable, Spline, equidistant_points, sample};
 use libfuzzer_sys::arbitrary::{self, Arbitrary};
 use libfuzzer_sys::fuzz_target;
 
-#[derive(Arbitrary, Debug, Clone, Copy)]
-enum Num {
-    Nice(i8),
-    Raw(f64),
-}
+mod num;
 
-impl Num {
-    fn get(self, nice: impl Fn(f64) -> f64) -> f64 {
-        match self {
-            Num::Nice(v) => nice(f64::from(v)),
-            Num::Raw(x) => x,
-        }
-    }
-}
+/// A number: usually a nice `i8` scaled by this target, sometimes any f64.
+type Num = num::Num<i8>;
 
 #[derive(Arbitrary, Debug)]
 struct Input {

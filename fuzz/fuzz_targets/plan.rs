@@ -12,21 +12,10 @@ use c2path::{
 use libfuzzer_sys::arbitrary::{self, Arbitrary};
 use libfuzzer_sys::fuzz_target;
 
-/// A number: usually a "nice" one scaled to the map, sometimes any f64 (NaN, ±inf, 1e-300 …).
-#[derive(Arbitrary, Debug, Clone, Copy)]
-enum Num {
-    Nice(u8),
-    Raw(f64),
-}
+mod num;
 
-impl Num {
-    fn get(self, nice: impl Fn(f64) -> f64) -> f64 {
-        match self {
-            Num::Nice(v) => nice(f64::from(v)),
-            Num::Raw(x) => x,
-        }
-    }
-}
+/// A number: usually a nice `u8` scaled by this target, sometimes any f64.
+type Num = num::Num<u8>;
 
 #[derive(Arbitrary, Debug)]
 struct Input {
