@@ -20,9 +20,7 @@
 use std::collections::BTreeMap;
 use std::hint::black_box;
 
-use c2path::{
-    SearchAlgorithm, SearchLattice, Searcher, load_movingai_map, load_scenarios, movingai_cell,
-};
+use c2path::{SearchAlgorithm, SearchLattice, Searcher, load_movingai_map, load_scenarios};
 use c2path_suite::data;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 
@@ -79,11 +77,7 @@ fn cases() -> Vec<Case> {
         let cells: Vec<_> = scen
             .iter()
             .step_by(stride)
-            .map(|s| {
-                let a = movingai_cell(s.start.0, s.start.1, grid.height()).unwrap();
-                let b = movingai_cell(s.goal.0, s.goal.1, grid.height()).unwrap();
-                ([a.0, a.1], [b.0, b.1])
-            })
+            .map(|s| s.cells().unwrap())
             .collect();
         let stem = map.trim_end_matches(".map");
         // point robot: the queries as they are.

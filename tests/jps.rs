@@ -4,9 +4,8 @@
 use c2path::nalgebra::Point2;
 use c2path::{
     Error, LatticePath, OccupancyGrid, SearchLattice, Searcher, load_movingai_map, load_scenarios,
-    movingai_cell,
 };
-use c2path_suite::data;
+use c2path_suite::{assert_optimal, data};
 use proptest::prelude::*;
 
 /// Asserts that `path` is a chain of feasible unit moves without corner cutting from `a` to
@@ -170,18 +169,11 @@ fn movingai_every_query() {
         let lattice = SearchLattice::point_robot(&grid);
         let mut search = Searcher::new(&lattice);
         for s in &scen {
-            let a = movingai_cell(s.start.0, s.start.1, grid.height()).unwrap();
-            let b = movingai_cell(s.goal.0, s.goal.1, grid.height()).unwrap();
-            let (a, b) = ([a.0, a.1], [b.0, b.1]);
+            let (a, b) = s.cells().unwrap();
             let path = search
                 .jps(a, b)
                 .unwrap_or_else(|e| panic!("{map} {s:?}: {e}"));
-            let tol = 1e-4 * s.optimal_length.max(1.0);
-            assert!(
-                (path.cost - s.optimal_length).abs() <= tol,
-                "{map} {s:?}: got {}",
-                path.cost
-            );
+            assert_optimal(map, s, path.cost);
             check_moves(&lattice, &path, a, b);
         }
     }

@@ -1,8 +1,8 @@
 //! Point-robot mode reproduces the optimal octile lengths of the MovingAI benchmarks
 //! (no corner cutting), the independent oracle shipped with the maps.
 
-use c2path::{SearchLattice, Searcher, load_movingai_map, load_scenarios, movingai_cell};
-use c2path_suite::data;
+use c2path::{SearchLattice, Searcher, load_movingai_map, load_scenarios};
+use c2path_suite::{assert_optimal, data};
 
 /// Solves every `step`-th query and checks the length against the scenario file (relative
 /// tolerance 1e-4: older files round to about six significant digits). Returns the count.
@@ -13,17 +13,11 @@ fn check(map: &str, step: usize) -> usize {
     let mut search = Searcher::new(&lattice);
     let mut checked = 0;
     for s in scen.iter().step_by(step) {
-        let a = movingai_cell(s.start.0, s.start.1, grid.height()).unwrap();
-        let b = movingai_cell(s.goal.0, s.goal.1, grid.height()).unwrap();
+        let (a, b) = s.cells().unwrap();
         let path = search
-            .astar([a.0, a.1], [b.0, b.1])
+            .astar(a, b)
             .unwrap_or_else(|e| panic!("{map} {s:?}: {e}"));
-        let tol = 1e-4 * s.optimal_length.max(1.0);
-        assert!(
-            (path.cost - s.optimal_length).abs() <= tol,
-            "{map} {s:?}: got {}",
-            path.cost
-        );
+        assert_optimal(map, s, path.cost);
         // The path itself is a chain of legal moves of the right total length.
         let walked: f64 = path
             .nodes

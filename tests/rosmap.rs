@@ -46,24 +46,22 @@ fn turtlebot3_world_loads_with_map_server_semantics() {
 fn loader_errors_name_the_file() {
     let dir = std::env::temp_dir().join(format!("c2path-rosmap-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let yaml = dir.join("missing_image.yaml");
-    std::fs::write(
-        &yaml,
-        "image: nowhere.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\n\
-         occupied_thresh: 0.65\nfree_thresh: 0.196\n",
-    )
-    .unwrap();
+    // A map_server YAML in `dir` whose image is missing, with the given origin.
+    let yaml_with_origin = |name: &str, origin: &str| {
+        let path = dir.join(name);
+        let text = format!(
+            "image: nowhere.pgm\nresolution: 0.05\norigin: {origin}\nnegate: 0\n\
+             occupied_thresh: 0.65\nfree_thresh: 0.196\n"
+        );
+        std::fs::write(&path, text).unwrap();
+        path
+    };
+    let yaml = yaml_with_origin("missing_image.yaml", "[0, 0, 0]");
     match load_ros_map(&yaml) {
         Err(Error::BadMap { reason }) => assert!(reason.contains("nowhere.pgm"), "{reason}"),
         other => panic!("{other:?}"),
     }
-    let rotated = dir.join("rotated.yaml");
-    std::fs::write(
-        &rotated,
-        "image: nowhere.pgm\nresolution: 0.05\norigin: [0, 0, 1.57]\nnegate: 0\n\
-         occupied_thresh: 0.65\nfree_thresh: 0.196\n",
-    )
-    .unwrap();
+    let rotated = yaml_with_origin("rotated.yaml", "[0, 0, 1.57]");
     match load_ros_map(&rotated) {
         Err(Error::BadMap { reason }) => {
             assert!(

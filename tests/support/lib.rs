@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use c2path::nalgebra::Point2;
-use c2path::{OccupancyGrid, Pose, Thresholds, load_image};
+use c2path::{OccupancyGrid, Pose, Scenario, Thresholds, load_image};
 use serde_json::Value;
 
 /// The workspace root.
@@ -49,4 +49,16 @@ pub fn maze() -> (OccupancyGrid, Vec<(Pose, Pose)>) {
         .map(|s| (pose(&s["start"]), pose(&s["goal"])))
         .collect();
     (grid, poses)
+}
+
+/// Asserts that `cost` is scenario `s`'s optimal length (to 1e-4 relative) on `map`.
+///
+/// # Panics
+/// If it is not.
+pub fn assert_optimal(map: &str, s: &Scenario, cost: f64) {
+    let tol = 1e-4 * s.optimal_length.max(1.0);
+    assert!(
+        (cost - s.optimal_length).abs() <= tol,
+        "{map} {s:?}: got {cost}"
+    );
 }

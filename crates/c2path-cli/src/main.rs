@@ -417,21 +417,24 @@ fn run_bench(args: &BenchArgs) -> Result<(), Failure> {
     );
     let t0 = Instant::now();
     for (i, s) in scenarios.iter().enumerate() {
-        let cell = |(x, y)| c2path::movingai_cell(x, y, grid.height()).unwrap_or((0, 0));
-        let (a, b) = (cell(s.start), cell(s.goal));
+        // A query outside the map (the file's rows are checked against the map above, its
+        // columns are not) is unsolved, not searched.
         let q0 = Instant::now();
-        let result = searcher.search(args.algorithm, [a.0, a.1], [b.0, b.1]);
+        let result = s
+            .cells()
+            .map(|(a, b)| searcher.search(args.algorithm, a, b));
         let seconds = q0.elapsed().as_secs_f64();
-        let length = result.as_ref().ok().map(|p| p.cost);
+        let length = result
+            .as_ref()
+            .and_then(|r| r.as_ref().ok())
+            .map(|p| p.cost);
         let ok = length
             .is_some_and(|l| (l - s.optimal_length).abs() <= 1e-4 * s.optimal_length.max(1.0));
-        let expanded = result.as_ref().map_or_else(
-            |e| match e {
-                Error::NoPath { expanded } => *expanded,
-                _ => 0,
-            },
-            |p| p.expanded,
-        );
+        let expanded = match &result {
+            Some(Ok(p)) => p.expanded,
+            Some(Err(Error::NoPath { expanded })) => *expanded,
+            _ => 0,
+        };
         solved += usize::from(length.is_some());
         optimal += usize::from(ok);
         let bucket = buckets.entry(s.bucket).or_default();

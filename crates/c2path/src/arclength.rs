@@ -100,19 +100,38 @@ fn clamp_accuracy(accuracy: f64) -> Result<f64> {
 /// [`Error::NonFinite`] / [`Error::OutOfRange`] for an accuracy that is not a positive number.
 pub fn segment_length(seg: &CubicBezier, accuracy: f64) -> Result<f64> {
     let accuracy = clamp_accuracy(accuracy)?;
-    let mut out = Vec::new();
-    let tol = accuracy / MIN_INTERVALS as f64;
     let mut total = 0.0;
+    intervals(
+        seg,
+        accuracy / MIN_INTERVALS as f64,
+        &mut Vec::new(),
+        |_, l| {
+            total += l;
+        },
+    );
+    Ok(total)
+}
+
+/// The adaptive intervals of `seg` in order of u: `visit(u_end, length)` for each, the
+/// [`MIN_INTERVALS`] initial ones split until each length is within `tol` (eq. 15).
+/// `scratch` is reused storage.
+fn intervals(
+    seg: &CubicBezier,
+    tol: f64,
+    scratch: &mut Vec<(f64, f64)>,
+    mut visit: impl FnMut(f64, f64),
+) {
     for i in 0..MIN_INTERVALS {
         let (a, b) = (
             i as f64 / MIN_INTERVALS as f64,
             (i + 1) as f64 / MIN_INTERVALS as f64,
         );
-        out.clear();
-        adapt(seg, a, b, gauss_length(seg, a, b), tol, 0, &mut out);
-        total += out.iter().map(|&(_, l)| l).sum::<f64>();
+        scratch.clear();
+        adapt(seg, a, b, gauss_length(seg, a, b), tol, 0, scratch);
+        for &(ue, l) in scratch.iter() {
+            visit(ue, l);
+        }
     }
-    Ok(total)
 }
 
 /// The u ↔ s lookup table of a whole spline (eq. 15–16).
@@ -156,19 +175,11 @@ impl ArcLengthTable {
             offsets.push(u.len());
             u.push(0.0);
             s.push(total);
-            for i in 0..MIN_INTERVALS {
-                let (a, b) = (
-                    i as f64 / MIN_INTERVALS as f64,
-                    (i + 1) as f64 / MIN_INTERVALS as f64,
-                );
-                scratch.clear();
-                adapt(seg, a, b, gauss_length(seg, a, b), tol, 0, &mut scratch);
-                for &(ue, l) in &scratch {
-                    total += l;
-                    u.push(ue);
-                    s.push(total);
-                }
-            }
+            intervals(seg, tol, &mut scratch, |ue, l| {
+                total += l;
+                u.push(ue);
+                s.push(total);
+            });
         }
         offsets.push(u.len());
         Ok(ArcLengthTable {

@@ -247,6 +247,16 @@ pub struct Scenario {
     pub optimal_length: f64,
 }
 
+impl Scenario {
+    /// Start and goal as grid cells `[ix, iy]` (bottom row first, as [`OccupancyGrid`] and
+    /// the point-robot [`SearchLattice`](crate::SearchLattice) index them) of the map of
+    /// [`Scenario::height`] rows; `None` if either lies outside it.
+    pub fn cells(&self) -> Option<([usize; 2], [usize; 2])> {
+        let cell = |(x, y)| movingai_cell(x, y, self.height).map(|(ix, iy)| [ix, iy]);
+        Some((cell(self.start)?, cell(self.goal)?))
+    }
+}
+
 /// Parses a `.map.scen` file: `version 1` (or `version 1.0`), then one tab- or space-separated
 /// query per line: bucket, map, width, height, start x, start y, goal x, goal y, optimal length.
 ///
@@ -379,6 +389,13 @@ mod tests {
         assert_eq!(g.get(1, 0), Some(Occupancy::Free));
         assert_eq!(movingai_cell(1, 0, 2), Some((1, 1)));
         assert_eq!(movingai_cell(1, 2, 2), None);
+        let scen = parse_scenarios("version 1\n0\tsmall.map\t3\t2\t1\t0\t2\t1\t1.414\n").unwrap();
+        assert_eq!(scen[0].cells(), Some(([1, 1], [2, 0])));
+        let outside = Scenario {
+            goal: (2, 2),
+            ..scen[0].clone()
+        };
+        assert_eq!(outside.cells(), None);
     }
 
     #[test]

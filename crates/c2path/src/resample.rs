@@ -65,16 +65,15 @@ impl std::str::FromStr for Method {
     }
 }
 
-/// The points at equal arc-length steps along the curve of `table` (eq. 17–20): with `L` the
-/// total length, `m = ⌈L/h⌉` gaps of `L/m ≤ h`; the first point is the curve's start and the
-/// last its end, exactly.
+/// The number of gaps m = ⌈L/h⌉ (eq. 17; at least 1) between equidistant anchors `spacing`
+/// apart on a curve of length `total`.
 ///
 /// # Errors
 /// [`Error::NonFinite`] / [`Error::OutOfRange`] if `spacing` is not a positive number or would
-/// make more than [`MAX_ANCHORS`] points.
-pub fn equidistant_points(table: &ArcLengthTable, spacing: f64) -> Result<Vec<Point2<f64>>> {
+/// make more than [`MAX_ANCHORS`] anchors (checked before anything is allocated, issue #7).
+pub(crate) fn anchor_gaps(total: f64, spacing: f64) -> Result<usize> {
     positive("spacing", spacing)?;
-    let total = table.total_length();
+    // The 1e-9 keeps an exact multiple of h from gaining a sliver of a last gap.
     let gaps = (total / spacing - 1e-9).ceil().max(1.0);
     if gaps >= MAX_ANCHORS as f64 {
         return Err(Error::OutOfRange {
@@ -83,7 +82,19 @@ pub fn equidistant_points(table: &ArcLengthTable, spacing: f64) -> Result<Vec<Po
             expected: "too small for the path length (more than 10⁶ anchors)",
         });
     }
-    let m = gaps as usize;
+    Ok(gaps as usize)
+}
+
+/// The points at equal arc-length steps along the curve of `table` (eq. 17–20): with `L` the
+/// total length, `m = ⌈L/h⌉` gaps of `L/m ≤ h`; the first point is the curve's start and the
+/// last its end, exactly.
+///
+/// # Errors
+/// [`Error::NonFinite`] / [`Error::OutOfRange`] if `spacing` is not a positive number or would
+/// make more than [`MAX_ANCHORS`] points.
+pub fn equidistant_points(table: &ArcLengthTable, spacing: f64) -> Result<Vec<Point2<f64>>> {
+    let total = table.total_length();
+    let m = anchor_gaps(total, spacing)?;
     let segs = table.segments();
     let mut out = Vec::with_capacity(m + 1);
     out.push(segs[0].start()); // eq. 19: the first anchor is the start

@@ -32,7 +32,8 @@ use nalgebra::Point2;
 use crate::arclength::ArcLengthTable;
 use crate::clearance::{ClearanceOptions, ClearanceReport, Obstacles};
 use crate::error::{Result, positive};
-use crate::spline::{DUPLICATE_TOLERANCE, MAX_ANCHORS, Spline};
+use crate::resample::anchor_gaps;
+use crate::spline::{DUPLICATE_TOLERANCE, Spline};
 
 /// Default number of refinement rounds before the dense fallback.
 pub const DEFAULT_MAX_REFINEMENTS: usize = 6;
@@ -178,16 +179,7 @@ pub fn safe_smooth(
     let first = Spline::fit(waypoints, hs, hg)?;
     let table = ArcLengthTable::new(&first, input.accuracy)?;
     let total = table.total_length();
-    let gaps = (total / input.spacing - 1e-9).ceil().max(1.0);
-    if gaps >= MAX_ANCHORS as f64 {
-        // The same limit as `equidistant_points` (issue #7: refuse before allocating).
-        return Err(crate::Error::OutOfRange {
-            name: "spacing",
-            value: input.spacing,
-            expected: "too small for the path length (more than 10⁶ anchors)",
-        });
-    }
-    let m = gaps as usize;
+    let m = anchor_gaps(total, input.spacing)?;
     let n = waypoints.len() - 1;
     let mut anchors: Vec<Anchor> = (0..=m)
         .map(|i| {
