@@ -1,5 +1,6 @@
-//! The whole pipeline on the bundled maze: settings 1 and 2, every method. This is what the
-//! web playground runs on every edit (its budget is 4 ms per re-plan in wasm).
+//! The whole pipeline on the bundled maze: settings 1 and 2, every method, re-planned on one
+//! planner; and the default method's first plan on a new planner. This is what the web
+//! playground runs on every edit (its budget is 4 ms per re-plan in wasm).
 
 use std::hint::black_box;
 
@@ -16,6 +17,15 @@ fn bench_plan(c: &mut Criterion<ThreadCpu>) {
     let mut group = cpu::group(c, "plan/maze", 30, 3);
     group.bench_function("planner-new", |b| {
         b.iter(|| Planner::new(black_box(grid.clone())))
+    });
+    // A first plan on a new planner, which builds its search lattices (the re-plans below
+    // reuse them, see `c2path::LATTICE_CACHE`).
+    let (start, goal) = settings[0];
+    group.bench_function("setting1/safe-first-plan", |b| {
+        b.iter(|| {
+            let planner = Planner::new(black_box(grid.clone()));
+            planner.plan(start, goal, &PlanOptions::default()).unwrap()
+        })
     });
     let planner = Planner::new(grid);
     for (i, &(start, goal)) in settings.iter().enumerate() {

@@ -126,3 +126,31 @@ fn samples_cover_the_curve_at_the_requested_step() {
         assert!(d <= 0.05 + 1e-9 && d > 0.04, "{d}");
     }
 }
+
+#[test]
+fn replanning_with_cached_lattices_gives_the_fresh_planners_plans() {
+    // Six settings (more than the planner keeps lattices for), each planned three times in
+    // turn, plus a different query between: every plan equals a fresh planner's, so the
+    // cached lattices (and their eviction) change nothing but the time.
+    let (planner, settings) = maze();
+    let (grid, _) = c2path_suite::maze();
+    let options: Vec<PlanOptions> = [(0.2, 0.2), (0.2, 0.1), (0.15, 0.15), (0.25, 0.2)]
+        .iter()
+        .flat_map(|&(r, c)| {
+            let base = PlanOptions::default().robot_radius(r).cell_size(c);
+            [base.clone(), base.method(Method::Reproduce)]
+        })
+        .take(6)
+        .collect();
+    let mut planned = 0;
+    for round in 0..3 {
+        for (i, o) in options.iter().enumerate() {
+            let (start, goal) = settings[(i + round) % 2];
+            let cached = planner.plan(start, goal, o);
+            let fresh = Planner::new(grid.clone()).plan(start, goal, o);
+            assert_eq!(cached, fresh, "round {round}, options {i}");
+            planned += usize::from(cached.is_ok());
+        }
+    }
+    assert_eq!(planned, 18, "every setting has a path");
+}

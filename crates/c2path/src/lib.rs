@@ -56,7 +56,9 @@ pub use maps::{
     load_scenarios, movingai_cell, parse_movingai_map, parse_scenarios,
 };
 pub use metrics::{CurveMetrics, curve_metrics};
-pub use plan::{MAX_SAMPLES, Plan, PlanOptions, Planner, Pose, Sample, SearchStats, plan, sample};
+pub use plan::{
+    LATTICE_CACHE, MAX_SAMPLES, Plan, PlanOptions, Planner, Pose, Sample, SearchStats, plan, sample,
+};
 pub use profile::{Profile, ProfileOptions, speed_profile};
 pub use resample::{Method, equidistant_points, regression_search, reproduce};
 #[cfg(feature = "ros")]

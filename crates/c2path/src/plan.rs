@@ -1,5 +1,7 @@
 //! Stage 9: the whole pipeline in one call — map, start pose, goal pose, options → path.
 
+use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
+
 use nalgebra::Point2;
 
 use crate::arclength::{ArcLengthTable, DEFAULT_ACCURACY};
@@ -288,18 +290,71 @@ pub struct Plan {
 }
 
 /// A map prepared for planning: the grid and its obstacle structure, built once and reused
-/// across queries.
-#[derive(Debug, Clone)]
+/// across queries, and the search lattices of the latest queries' settings.
+#[derive(Debug)]
 pub struct Planner {
     grid: OccupancyGrid,
     obstacles: Obstacles,
+    /// The lattices used by the latest plans, most recent last (see [`LATTICE_CACHE`]).
+    lattices: Mutex<Vec<(LatticeKey, Arc<SearchLattice>)>>,
+}
+
+/// How many search lattices a [`Planner`] keeps: a lattice depends only on the map, the robot
+/// radius, the cell size and the safety margin, and building one (an erosion of the map, two
+/// summed-area tables) was a quarter of a safe re-plan on the bundled maze. Four cover the
+/// plain and the inflated lattice of two settings; only lattices a plan used are kept, so a
+/// plan's peak memory is what it was without them.
+pub const LATTICE_CACHE: usize = 4;
+
+/// A lattice's settings: robot radius, cell size and margin, as bits (equal iff identical).
+type LatticeKey = [u64; 3];
+
+impl Clone for Planner {
+    fn clone(&self) -> Self {
+        Planner {
+            grid: self.grid.clone(),
+            obstacles: self.obstacles.clone(),
+            lattices: Mutex::new(self.cached().clone()),
+        }
+    }
 }
 
 impl Planner {
     /// Prepares `grid` for planning (builds its obstacle structure).
     pub fn new(grid: OccupancyGrid) -> Self {
         let obstacles = Obstacles::new(&grid);
-        Planner { grid, obstacles }
+        Planner {
+            grid,
+            obstacles,
+            lattices: Mutex::new(Vec::new()),
+        }
+    }
+
+    /// The lattice cache (a panic elsewhere while it was held leaves it valid: every update
+    /// is a single push or removal).
+    fn cached(&self) -> MutexGuard<'_, Vec<(LatticeKey, Arc<SearchLattice>)>> {
+        self.lattices.lock().unwrap_or_else(PoisonError::into_inner)
+    }
+
+    /// The lattice of these settings, from the cache if a recent plan used it.
+    fn lattice(&self, r: f64, cell: f64, margin: f64) -> Result<(LatticeKey, Arc<SearchLattice>)> {
+        let key = [r.to_bits(), cell.to_bits(), margin.to_bits()];
+        if let Some((_, l)) = self.cached().iter().find(|(k, _)| *k == key) {
+            return Ok((key, Arc::clone(l)));
+        }
+        let lattice = SearchLattice::with_margin(&self.grid, r, cell, margin)?;
+        Ok((key, Arc::new(lattice)))
+    }
+
+    /// Keeps `lattice` as the most recently used, dropping the least recent past
+    /// [`LATTICE_CACHE`].
+    fn keep(&self, key: LatticeKey, lattice: &Arc<SearchLattice>) {
+        let mut cache = self.cached();
+        cache.retain(|(k, _)| *k != key);
+        if cache.len() >= LATTICE_CACHE {
+            cache.remove(0);
+        }
+        cache.push((key, Arc::clone(lattice)));
     }
 
     /// The map.
@@ -354,7 +409,8 @@ impl Planner {
                 });
             }
         }
-        let plain = SearchLattice::new(&self.grid, r, c)?;
+        let (plain_key, plain) = self.lattice(r, c, 0.0)?;
+        self.keep(plain_key, &plain);
         let (lattice, path, margin) = match options.method {
             Method::Safe => self.search_with_margin(&plain, start, goal, options)?,
             _ => {
@@ -446,11 +502,11 @@ impl Planner {
     /// plain lattice's path (margin 0) if none connects them.
     fn search_with_margin(
         &self,
-        plain: &SearchLattice,
+        plain: &Arc<SearchLattice>,
         start: Pose,
         goal: Pose,
         options: &PlanOptions,
-    ) -> Result<(SearchLattice, LatticePath, f64)> {
+    ) -> Result<(Arc<SearchLattice>, LatticePath, f64)> {
         // The paper's lattice first: safe plans exactly where it has a path (the inflated
         // lattices of cell size c are subsets of it), and an unreachable goal costs one
         // search, not five.
@@ -466,16 +522,17 @@ impl Planner {
                 (delta / 4.0, c / 2.0),
             ] {
                 // A finer lattice may exceed the size limit: then it is just not tried.
-                let Ok(lattice) = SearchLattice::with_margin(&self.grid, r, cell, margin) else {
+                let Ok((key, lattice)) = self.lattice(r, cell, margin) else {
                     continue;
                 };
                 let (a, b) = (start.position, goal.position);
                 if let Ok(path) = lattice.find_path_with(a, b, options.search) {
+                    self.keep(key, &lattice);
                     return Ok((lattice, path, margin));
                 }
             }
         }
-        Ok((plain.clone(), plain_path, 0.0))
+        Ok((Arc::clone(plain), plain_path, 0.0))
     }
 }
 
