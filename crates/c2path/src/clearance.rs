@@ -596,11 +596,10 @@ fn merge_blocked(grid: &OccupancyGrid) -> Vec<[u32; 4]> {
 
 /// Orders `rects` into BVH leaves and returns them with the leaves' starts (one more than
 /// the leaves). With `group` = 1 every rectangle is a leaf, in the given order, and the
-/// starts are empty. Otherwise
-/// each rectangle larger than [`TILE`] on a side is a leaf of its own (first, in the given
-/// order); the others follow grouped by the tile of their lower-left corner (a stable
-/// counting sort, O(n + tiles)), at most `group` per leaf, so a leaf's bounding box is within
-/// 2 × 2 tiles.
+/// starts are empty. Otherwise each rectangle larger than [`TILE`] on a side is a leaf of its
+/// own (first, in the given order); the others follow grouped by the tile of their lower-left
+/// corner (a stable counting sort, O(n + tiles)), at most `group` per leaf, so a leaf's
+/// bounding box is within 2 × 2 tiles.
 fn group_by_tile(
     rects: Vec<[u32; 4]>,
     width: usize,
