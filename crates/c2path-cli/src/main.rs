@@ -417,8 +417,7 @@ fn run_bench(args: &BenchArgs) -> Result<(), Failure> {
     );
     let t0 = Instant::now();
     for (i, s) in scenarios.iter().enumerate() {
-        // A query outside the map (the file's rows are checked against the map above, its
-        // columns are not) is unsolved, not searched.
+        // A query outside the map is unsolved, not searched.
         let q0 = Instant::now();
         let result = s
             .cells()

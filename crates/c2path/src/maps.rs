@@ -250,9 +250,12 @@ pub struct Scenario {
 impl Scenario {
     /// Start and goal as grid cells `[ix, iy]` (bottom row first, as [`OccupancyGrid`] and
     /// the point-robot [`SearchLattice`](crate::SearchLattice) index them) of the map of
-    /// [`Scenario::height`] rows; `None` if either lies outside it.
+    /// [`Scenario::width`] × [`Scenario::height`] cells; `None` if either lies outside it.
     pub fn cells(&self) -> Option<([usize; 2], [usize; 2])> {
-        let cell = |(x, y)| movingai_cell(x, y, self.height).map(|(ix, iy)| [ix, iy]);
+        let cell = |(x, y): (usize, usize)| match x < self.width {
+            true => movingai_cell(x, y, self.height).map(|(ix, iy)| [ix, iy]),
+            false => None,
+        };
         Some((cell(self.start)?, cell(self.goal)?))
     }
 }
@@ -391,11 +394,13 @@ mod tests {
         assert_eq!(movingai_cell(1, 2, 2), None);
         let scen = parse_scenarios("version 1\n0\tsmall.map\t3\t2\t1\t0\t2\t1\t1.414\n").unwrap();
         assert_eq!(scen[0].cells(), Some(([1, 1], [2, 0])));
-        let outside = Scenario {
-            goal: (2, 2),
-            ..scen[0].clone()
-        };
-        assert_eq!(outside.cells(), None);
+        for goal in [(2, 2), (3, 0)] {
+            let outside = Scenario {
+                goal,
+                ..scen[0].clone()
+            };
+            assert_eq!(outside.cells(), None, "{goal:?}");
+        }
     }
 
     #[test]
