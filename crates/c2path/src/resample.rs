@@ -15,7 +15,7 @@ use crate::spline::{MAX_ANCHORS, Spline};
 pub enum Method {
     /// Fit the A\* waypoints as they are.
     Raw,
-    /// "Regression search" waypoint reduction (the paper's reference [11]): from each kept
+    /// "Regression search" waypoint reduction (the paper's reference \[11\]): from each kept
     /// waypoint jump to the farthest later one in straight-line sight for the robot disk.
     Regression,
     /// The paper's method: fit the waypoints, re-sample the curve at equal arc length with
