@@ -6,7 +6,7 @@ use std::hint::black_box;
 
 use c2path::nalgebra::Point2;
 use c2path::{
-    ClearanceOptions, Method, Obstacles, Occupancy, OccupancyGrid, PlanOptions, Planner, Pose,
+    ClearanceOptions, Method, Obstacles, OccupancyGrid, PlanOptions, Planner, Pose,
     load_movingai_map, load_scenarios,
 };
 use c2path_suite::data;
@@ -23,12 +23,9 @@ fn bench_clearance(c: &mut Criterion<ThreadCpu>) {
     let big = load_movingai_map(data("movingai/maze512-4-0.map")).unwrap();
     // The worst case for the rectangle merge: a 2048² checkerboard, every pixel its own
     // rectangle (2.1 M of them), grouped eight to a BVH leaf.
-    let n = 2048;
-    let squares = (0..n * n).map(|i| match (i % n + i / n) % 2 {
-        0 => Occupancy::Occupied,
-        _ => Occupancy::Free,
-    });
-    let board = OccupancyGrid::new(n, n, 0.05, Point2::origin(), squares.collect()).unwrap();
+    let n: usize = 2048;
+    let squares = (0..n * n).map(|i| (i % n + i / n).is_multiple_of(2));
+    let board = OccupancyGrid::from_blocked(n, n, 0.05, Point2::origin(), squares).unwrap();
     let mut group = cpu::group(c, "clearance/build", 10, 3);
     for (name, grid) in [
         ("maze", &maze),
