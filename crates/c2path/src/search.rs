@@ -407,8 +407,10 @@ pub struct Searcher<'a> {
     ties: Vec<u32>,
 }
 
-/// Search state of one node.
-#[derive(Debug, Clone, Copy, Default)]
+/// Search state of one node. All zeros (stamp 0: no generation yet) is the initial state,
+/// so the states are allocated zeroed and a big lattice's pages are only touched where the
+/// search goes.
+#[derive(Debug, Clone, Copy, Default, bytemuck::Zeroable)]
 struct NodeState {
     /// Straight and diagonal moves of the best path found so far.
     straight: u32,
@@ -745,11 +747,12 @@ fn heuristic(x: usize, y: usize, goal: (usize, usize)) -> (u32, u32) {
 }
 
 impl<'a> Searcher<'a> {
-    /// Allocates the search state for `lattice` (16 bytes per window position).
+    /// Allocates the search state for `lattice` (16 bytes per window position, zeroed: on
+    /// most systems the memory is only committed where a search goes).
     pub fn new(lattice: &'a SearchLattice) -> Self {
         Searcher {
             lattice,
-            state: vec![NodeState::default(); lattice.feasible.len()],
+            state: bytemuck::zeroed_vec(lattice.feasible.len()),
             generation: 0,
             heap: MinHeap::default(),
             buckets: BucketQueue::new(),
