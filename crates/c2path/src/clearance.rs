@@ -296,13 +296,17 @@ impl Obstacles {
     /// The least `distance` to a rectangle of BVH leaf `leaf` of a grouped map (`None` for no
     /// rectangle).
     fn group_min(&self, leaf: u32, distance: impl Fn(&Aabb) -> f64) -> Option<f64> {
-        let g = leaf as usize;
-        let (a, b) = (*self.starts.get(g)?, *self.starts.get(g + 1)?);
-        let group = self.cells.get(a as usize..b as usize)?;
-        group
+        self.group(leaf)?
             .iter()
             .map(|c| distance(&self.world(c)))
             .reduce(f64::min)
+    }
+
+    /// The rectangles (cell indices) of BVH leaf `leaf` of a grouped map.
+    fn group(&self, leaf: u32) -> Option<&[[u32; 4]]> {
+        let g = leaf as usize;
+        let (a, b) = (*self.starts.get(g)?, *self.starts.get(g + 1)?);
+        self.cells.get(a as usize..b as usize)
     }
 
     /// Rectangle `c` (cell indices) in world coordinates: corners at origin + i · resolution.
@@ -369,7 +373,9 @@ impl Obstacles {
     /// ≥ `r − TOUCH_TOLERANCE` from the obstacles; it **collides** when a point of it is closer
     /// than that and it is shorter than the interval tolerance, or when every point of it is
     /// provably closer (a sampled point's distance plus the piece's reach from it is below the
-    /// limit, or the piece lies outside the map); otherwise it is split in halves by de
+    /// limit; or all four control points are closer than the limit to the obstacle nearest
+    /// that point, whose grown shape is convex; or the piece lies outside the map); otherwise
+    /// it is split in halves by de
     /// Casteljau's algorithm and the halves are tried again. Consecutive colliding pieces
     /// become one [`Violation`] whose arc lengths come from a Gauss–Legendre quadrature of
     /// |B′(u)|. Minimum distances are then refined by branch and bound (hull distance below,
@@ -489,15 +495,50 @@ impl Obstacles {
 
     /// `min(distance(p), cap)`; a non-finite point counts as outside the map (0).
     fn point_distance(&self, p: Vector, cap: f64) -> f64 {
+        self.point_nearest(p, cap).0
+    }
+
+    /// [`Obstacles::point_distance`], and the obstacle attaining it: the BVH leaf, or `None`
+    /// for the map's outside (or the cap).
+    fn point_nearest(&self, p: Vector, cap: f64) -> (f64, Option<u32>) {
         let cap = cap.min(self.border_distance(p));
         if cap <= 0.0 {
-            return 0.0;
+            return (0.0, None);
         }
         self.nearest(
             cap,
             |node| aabb_point_distance(node.mins(), node.maxs(), p),
             |a| a.distance_to_local_point(p, true),
         )
+    }
+
+    /// True if every point of conv(`pts`) is closer than `limit` to the obstacle `near` (a
+    /// BVH leaf as [`Obstacles::point_nearest`] names it, `None` for the map's outside). The
+    /// points closer than `limit` to a rectangle form a convex set (the rectangle grown by a
+    /// disk), and so do those closer than `limit` to one side of the outside (a half-plane):
+    /// if it holds the control points it holds the whole curve piece.
+    fn covers(&self, near: Option<u32>, pts: &[Vector], limit: f64) -> bool {
+        let within = |a: &Aabb| {
+            pts.iter()
+                .all(|&q| aabb_point_distance(a.mins, a.maxs, q) < limit)
+        };
+        let Some(leaf) = near else {
+            let m = &self.map;
+            let sides: [fn(Vector, &Aabb) -> f64; 4] = [
+                |q, m| q.x - m.mins.x,
+                |q, m| m.maxs.x - q.x,
+                |q, m| q.y - m.mins.y,
+                |q, m| m.maxs.y - q.y,
+            ];
+            return sides
+                .iter()
+                .any(|side| pts.iter().all(|&q| side(q, m) < limit));
+        };
+        if self.starts.is_empty() {
+            return self.rects.get(leaf as usize).is_some_and(within);
+        }
+        self.group(leaf)
+            .is_some_and(|group| group.iter().any(|c| within(&self.world(c))))
     }
 
     /// `min(distance(conv(pts)), cap)` for 1 to 4 points.
@@ -513,17 +554,19 @@ impl Obstacles {
             |node| aabb_aabb_distance(node.mins(), node.maxs(), &bb),
             |a| hull_rect_distance(pts, a),
         )
+        .0
     }
 
     /// `min(cap, least rect_cost over the rectangles)` by a best-first BVH descent, pruned by
-    /// `node_cost` (a lower bound of `rect_cost` over a node's box). One descent per leaf
-    /// layout, so that the one-rectangle leaves of ordinary maps pay nothing for grouping.
+    /// `node_cost` (a lower bound of `rect_cost` over a node's box), with the leaf attaining
+    /// it (`None` for the cap). One descent per leaf layout, so that the one-rectangle leaves
+    /// of ordinary maps pay nothing for grouping.
     fn nearest(
         &self,
         cap: f64,
         node_cost: impl Fn(&BvhNode) -> f64,
         rect_cost: impl Fn(&Aabb) -> f64,
-    ) -> f64 {
+    ) -> (f64, Option<u32>) {
         let node_cost = |node: &BvhNode, _| node_cost(node);
         let best = if self.starts.is_empty() {
             self.bvh.find_best(cap, node_cost, |leaf, _| {
@@ -533,7 +576,7 @@ impl Obstacles {
             let group_cost = |leaf, _| self.group_min(leaf, &rect_cost);
             self.bvh.find_best(cap, node_cost, group_cost)
         };
-        best.map_or(cap, |(_, d)| d)
+        best.map_or((cap, None), |(leaf, d)| (d, Some(leaf)))
     }
 
     /// True if the AABB of `pts` misses the closed map rectangle: the hull is outside the map.
@@ -908,9 +951,15 @@ impl Checker<'_> {
     }
 
     fn sample(&mut self, p: Point2<f64>) -> f64 {
-        let d = self.obstacles.point_distance(v(p), f64::INFINITY);
+        self.sample_nearest(p).0
+    }
+
+    /// [`Checker::sample`], and the obstacle attaining the distance (see
+    /// [`Obstacles::point_nearest`]).
+    fn sample_nearest(&mut self, p: Point2<f64>) -> (f64, Option<u32>) {
+        let (d, near) = self.obstacles.point_nearest(v(p), f64::INFINITY);
         self.best_sample = self.best_sample.min(d);
-        d
+        (d, near)
     }
 
     /// Phase 1: every piece proven clear, colliding or unresolved, in order along the curve;
@@ -977,7 +1026,7 @@ impl Checker<'_> {
             return Verdict::Collides(p.d0.min(p.d1));
         }
         let mid = p.bez.eval(0.5);
-        let dm = self.sample(mid);
+        let (dm, near) = self.sample_nearest(mid);
         // Distance is 1-Lipschitz and the piece lies in the hull of its control points.
         let reach = p
             .bez
@@ -987,6 +1036,11 @@ impl Checker<'_> {
             .fold(0.0, f64::max);
         let witness = p.d0.min(dm).min(p.d1);
         if dm + reach < limit {
+            return Verdict::Collides(witness);
+        }
+        // Grazing an obstacle (the midpoint barely inside its limit), the Lipschitz bound needs
+        // pieces as short as the overlap; the obstacle's grown shape holds long ones whole.
+        if dm < limit && self.obstacles.covers(near, &pts, limit) {
             return Verdict::Collides(witness);
         }
         if witness < limit && p.bez.control_polygon_length() <= self.options.interval_tolerance {
@@ -1298,6 +1352,19 @@ mod tests {
             let (d, want) = (obs.distance(p), brute_distance(&g, p));
             assert!((d - want).abs() < 1e-12, "{p:?}: {d} vs {want}");
         }
+        // The certified check on the grouped layout, against dense sampling: curves through
+        // the checkerboard, along the wall and grazing it (its top is y = 8.25).
+        let curves = [
+            ((0.0, 4.0), (8.0, 9.5), 0.3, 0.1),
+            ((-0.5, 8.5), (8.0, 8.5), 0.0, 0.0),
+            ((-0.5, 8.5), (8.0, 8.4), 0.2, -0.2),
+            ((2.0, 3.5), (6.0, 3.6), 1.0, -1.0),
+        ];
+        for ((a, b, h0, h1), r) in curves.into_iter().zip([0.05, 0.25, 0.2, 0.1]) {
+            let anchors = [Point2::new(a.0, a.1), Point2::new(b.0, b.1)];
+            let spline = Spline::fit(&anchors, h0, h1).unwrap();
+            check_layout_against_dense(&g, &obs, &spline, r).unwrap();
+        }
     }
 
     proptest! {
@@ -1581,7 +1648,16 @@ mod tests {
         spline: &Spline,
         r: f64,
     ) -> std::result::Result<(), TestCaseError> {
-        let obs = Obstacles::new(g);
+        check_layout_against_dense(g, &Obstacles::new(g), spline, r)
+    }
+
+    /// [`check_against_dense`] with the obstacles of `g` in the given leaf layout.
+    fn check_layout_against_dense(
+        g: &OccupancyGrid,
+        obs: &Obstacles,
+        spline: &Spline,
+        r: f64,
+    ) -> std::result::Result<(), TestCaseError> {
         let opts = ClearanceOptions::default();
         let rep = obs.check_spline(spline, r, &opts).unwrap();
         let segs = spline.segments();
@@ -1788,6 +1864,72 @@ mod tests {
             "{v:?}"
         );
         assert!((v.min_distance - 0.2499).abs() < 1e-3);
+    }
+
+    /// 20 × 6 cells of 0.5 m, the bottom two rows blocked: a wall whose top is y = 1.
+    fn long_wall_map() -> OccupancyGrid {
+        let mut g = OccupancyGrid::filled(20, 6, 0.5, Point2::origin(), Occupancy::Free).unwrap();
+        for ix in 0..20 {
+            for iy in 0..2 {
+                g.set(ix, iy, Occupancy::Occupied);
+            }
+        }
+        g
+    }
+
+    #[test]
+    fn grazing_stretches_are_proved_in_few_pieces() {
+        use kurbo::ParamCurveArclen;
+        let obs = Obstacles::new(&long_wall_map());
+        let r = 0.25;
+        // 8 m parallel to the wall's top, 1 µm too close: the Lipschitz bound alone would need
+        // pieces of 2 µm (80 000 pieces at the interval tolerance); the wall's grown rectangle
+        // holds the whole line.
+        let few = ClearanceOptions::default().max_pieces(4);
+        let y = 1.0 + r - 1e-6;
+        let rep = obs
+            .check_spline(&line((1.0, y), (9.0, y)), r, &few)
+            .unwrap();
+        assert_eq!(rep.violations.len(), 1, "{rep:?}");
+        let v = rep.violations[0];
+        assert_eq!((v.s_from, v.s_to), (0.0, 8.0));
+        assert!((v.min_distance - (r - 1e-6)).abs() < 1e-12, "{v:?}");
+        // The same along the map's top border (y = 3): the outside is an obstacle too.
+        let y = 3.0 - r + 1e-6;
+        let rep = obs
+            .check_spline(&line((1.0, y), (9.0, y)), r, &few)
+            .unwrap();
+        assert_eq!(rep.violations.len(), 1, "{rep:?}");
+        assert_eq!(
+            (rep.violations[0].s_from, rep.violations[0].s_to),
+            (0.0, 8.0)
+        );
+        // A cubic dipping 1 µm below the limit at u = ½: y(u) = y₂ + (y₁ − y₂)(1 − 3u + 3u²)
+        // collides for 3(y₁ − y₂)(u − ½)² < 10⁻⁶ − 10⁻⁹ (the touch tolerance), about 17 mm.
+        let (y1, dip) = (1.45, 1.0 + r - 1e-6);
+        let y2 = (dip - 0.25 * y1) / 0.75;
+        let b = CubicBezier::new(
+            Point2::new(1.0, y1),
+            Point2::new(4.0, y2),
+            Point2::new(6.0, y2),
+            Point2::new(9.0, y1),
+        );
+        let rep = obs
+            .check_bezier(&b, r, &ClearanceOptions::default().max_pieces(200))
+            .unwrap();
+        assert_eq!(rep.violations.len(), 1, "{rep:?}");
+        let v = rep.violations[0];
+        let w = ((1e-6 - TOUCH_TOLERANCE) / (3.0 * (y1 - y2))).sqrt();
+        let k = kurbo::CubicBez::new((1.0, y1), (4.0, y2), (6.0, y2), (9.0, y1));
+        let s = |u: f64| kurbo::ParamCurve::subsegment(&k, 0.0..u).arclen(1e-12);
+        let (s_from, s_to) = (s(0.5 - w), s(0.5 + w));
+        let tol = DEFAULT_INTERVAL_TOLERANCE;
+        assert!(
+            v.s_from <= s_from && v.s_from >= s_from - tol,
+            "{v:?} vs {s_from}"
+        );
+        assert!(v.s_to >= s_to && v.s_to <= s_to + tol, "{v:?} vs {s_to}");
+        assert!((v.min_distance - (r - 1e-6)).abs() < 1e-3, "{v:?}");
     }
 
     #[test]
