@@ -501,7 +501,7 @@ describe('playground', () => {
     });
   });
 
-  test('performance: a re-plan on the maze (r = 0.2 m) takes ≤ 4 ms median; the wasm size', async () => {
+  test('performance: a re-plan on the maze (r = 0.2 m) takes ≤ 4 ms median for every method; the wasm size', async () => {
     const budget = Number(process.env.C2PATH_REPLAN_BUDGET_MS || 4);
     const wasm = readFileSync(join(WEB, 'pkg/c2path_wasm_bg.wasm'));
     const raw = statSync(join(WEB, 'pkg/c2path_wasm_bg.wasm')).size;
@@ -531,10 +531,11 @@ describe('playground', () => {
       const edited = await page.evaluate(() => window.playground.bench(100, { edit: true }));
       console.log(`# edit + re-plan ${initial}: median ${edited.median.toFixed(3)} ms (min ${edited.min.toFixed(3)}) over ${edited.n}`);
       assert.ok(edited.median <= 2 * budget, `edit + re-plan: median ${edited.median} ms`);
-      // Asserted for the page's default method (the core's default), which a drag re-plans;
-      // the others are logged (reproduce takes ≈ 2 ms on a quiet machine, raw far more: the
-      // certified clearance check subdivides its many near-collisions).
-      assert.ok(results[initial].median <= budget, `${initial}: median ${results[initial].median} ms > ${budget} ms`);
+      // Every method, the raw baseline too: the certified check proves a grazing stretch of
+      // its curve colliding in one piece, so its many near-collisions no longer cost ~6 ms.
+      for (const m of methods) {
+        assert.ok(results[m].median <= budget, `${m}: median ${results[m].median} ms > ${budget} ms`);
+      }
     });
   });
 });
