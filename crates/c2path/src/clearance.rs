@@ -375,11 +375,11 @@ impl Obstacles {
     /// provably closer (a sampled point's distance plus the piece's reach from it is below the
     /// limit; or all four control points are closer than the limit to the obstacle nearest
     /// that point, whose grown shape is convex; or the piece lies outside the map); otherwise
-    /// it is split in halves by de
-    /// Casteljau's algorithm and the halves are tried again. Consecutive colliding pieces
-    /// become one [`Violation`] whose arc lengths come from a Gauss–Legendre quadrature of
-    /// |B′(u)|. Minimum distances are then refined by branch and bound (hull distance below,
-    /// sampled point distance above) until they agree to the distance accuracy.
+    /// it is split in halves by de Casteljau's algorithm and the halves are tried again.
+    /// Consecutive colliding pieces become one [`Violation`] whose arc lengths come from a
+    /// Gauss–Legendre quadrature of |B′(u)|. Minimum distances are then refined by branch and
+    /// bound (hull distance below, sampled point distance above) until they agree to the
+    /// distance accuracy.
     ///
     /// The work is bounded: at most [`ClearanceOptions::max_pieces`] pieces are examined, and
     /// no segment is split deeper than 2⁻⁴⁰ of its parameter range; a piece left undecided
