@@ -89,21 +89,29 @@ fn bench_arclength(c: &mut Criterion<ThreadCpu>) {
     }
     group.finish();
 
-    // s → u: 1000 evenly spaced lengths per iteration, on tables of growing size.
-    let mut group = cpu::group(c, "arclength/locate", 20, 2);
-    group.throughput(Throughput::Elements(1000));
-    for n in sizes {
-        let table = ArcLengthTable::new(&spline(n), ACCURACY).unwrap();
-        let total = table.total_length();
-        group.bench_with_input(BenchmarkId::from_parameter(n), &table, |b, t| {
-            b.iter(|| {
-                for i in 0..1000 {
-                    black_box(t.locate(total * (f64::from(i) + 0.5) / 1000.0));
-                }
+    // s → u: 1000 evenly spaced lengths per iteration, on tables of growing size, by
+    // `locate` and (in increasing order, as `plan` samples a path) by one walker.
+    let tables: Vec<_> = sizes
+        .into_iter()
+        .map(|n| (n, ArcLengthTable::new(&spline(n), ACCURACY).unwrap()))
+        .collect();
+    for (name, walk) in [("arclength/locate", false), ("arclength/walk", true)] {
+        let mut group = cpu::group(c, name, 20, 2);
+        group.throughput(Throughput::Elements(1000));
+        for (n, table) in &tables {
+            let total = table.total_length();
+            group.bench_with_input(BenchmarkId::from_parameter(n), table, |b, t| {
+                b.iter(|| {
+                    let mut w = t.walker();
+                    for i in 0..1000 {
+                        let s = total * (f64::from(i) + 0.5) / 1000.0;
+                        black_box(if walk { w.locate(s) } else { t.locate(s) });
+                    }
+                });
             });
-        });
+        }
+        group.finish();
     }
-    group.finish();
 }
 
 criterion_group! {

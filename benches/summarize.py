@@ -164,7 +164,8 @@ def main():
     print(per_element_table(res, [("arclength/total", "c2path-table"),
                                   ("arclength/total", "c2path-segment_length"),
                                   ("arclength/total", "kurbo-arclen"),
-                                  ("arclength/locate", None)]))
+                                  ("arclength/locate", None),
+                                  ("arclength/walk", None)]))
     print("\n## resample (ns per output point)\n")
     print(per_element_table(res, [("resample", "equidistant"), ("resample", "reproduce"),
                                   ("resample", "sample-1cm")], label="waypoints"))

@@ -229,11 +229,12 @@ impl ArcLengthTable {
 
     /// The point at arc length `s` from the curve's start, as `(segment, u)` (eq. 16): binary
     /// search of the table, linear interpolation in the interval, then safeguarded Newton
-    /// steps on `s(u) = s` until the step is below `accuracy`. `s` is clamped to
-    /// `[0, total_length]`; NaN counts as 0.
+    /// steps on `s(u) = s` until the residual is below a tenth of `accuracy` (measured, or
+    /// bounded by the Taylor remainder ½ max|B″| Δu² of the last step). `s` is clamped to
+    /// `[0, total_length]`; NaN counts as 0. For many arc lengths in increasing order,
+    /// [`ArcLengthTable::walker`] gives the same points faster.
     pub fn locate(&self, s: f64) -> (usize, f64) {
-        let total = self.total_length();
-        let s = if s.is_nan() { 0.0 } else { s.clamp(0.0, total) };
+        let s = self.clamp(s);
         // The entry index of the interval containing s; the last entry of a segment and the
         // first of the next share their s, so search the interior of the flat list.
         let k = self
@@ -242,26 +243,67 @@ impl ArcLengthTable {
             .clamp(1, self.s.len() - 1)
             - 1;
         let seg = self.offsets.partition_point(|&o| o <= k) - 1;
-        // k may be a segment's last entry (u = 1) when s equals a joint: step into the next.
-        let (seg, k) = if k + 1 == self.offsets[seg + 1] {
-            if seg + 1 < self.segments.len() {
-                (seg + 1, k + 1)
-            } else {
-                return (seg, 1.0);
-            }
+        match self.step_over_joint(seg, k) {
+            Some((seg, k)) => (seg, self.solve(seg, k, s, None)),
+            None => (seg, 1.0),
+        }
+    }
+
+    /// A locator for arc lengths in increasing order: [`ArcLengthTable::locate`]'s answers,
+    /// found by walking the table forward instead of searching it, with each Newton solve
+    /// started from a second-order Taylor step from the previous point (eq. 16). This is how
+    /// a path is sampled every centimetre.
+    pub fn walker(&self) -> ArcLengthWalker<'_> {
+        ArcLengthWalker {
+            table: self,
+            seg: 0,
+            k: 0,
+            prev: None,
+        }
+    }
+
+    fn clamp(&self, s: f64) -> f64 {
+        if s.is_nan() {
+            0.0
         } else {
-            (seg, k)
-        };
+            s.clamp(0.0, self.total_length())
+        }
+    }
+
+    /// Entry `k` of segment `seg` as the start of an interval: a segment's last entry (u = 1,
+    /// where an arc length equal to a joint lands) steps into the next segment; `None` past
+    /// the last segment's end.
+    fn step_over_joint(&self, seg: usize, k: usize) -> Option<(usize, usize)> {
+        if k + 1 == self.offsets[seg + 1] {
+            (seg + 1 < self.segments.len()).then_some((seg + 1, k + 1))
+        } else {
+            Some((seg, k))
+        }
+    }
+
+    /// Solves `s(u) = s` in interval `k` of segment `seg` (eq. 16) by safeguarded Newton steps
+    /// from `guess` when it lies inside the interval, else from the linear interpolation.
+    fn solve(&self, seg: usize, k: usize, s: f64, guess: Option<f64>) -> f64 {
         let (u0, u1, s0, s1) = (self.u[k], self.u[k + 1], self.s[k], self.s[k + 1]);
-        if s1 <= s0 {
-            return (seg, u0);
+        if s1 <= s0 || s <= s0 {
+            return u0;
+        }
+        if s >= s1 {
+            return u1;
         }
         let b = &self.segments[seg];
+        let tol = self.accuracy * 0.1;
+        // |s″(u)| = |B′·B″|/|B′| ≤ |B″|, and B″ is linear in u: its largest norm on the
+        // interval is at an end.
+        let bend = b.deriv2(u0).norm().max(b.deriv2(u1).norm());
         let (mut lo, mut hi) = (u0, u1);
-        let mut u = u0 + (s - s0) / (s1 - s0) * (u1 - u0);
+        let mut u = match guess {
+            Some(g) if g > u0 && g < u1 => g,
+            _ => u0 + (s - s0) / (s1 - s0) * (u1 - u0),
+        };
         for _ in 0..20 {
             let f = s0 + gauss_length(b, u0, u) - s;
-            if f.abs() <= self.accuracy * 0.1 {
+            if f.abs() <= tol {
                 break;
             }
             if f > 0.0 {
@@ -270,22 +312,99 @@ impl ArcLengthTable {
                 lo = u;
             }
             let speed = b.deriv(u).norm();
-            let newton = u - f / speed;
-            u = if speed > 0.0 && newton > lo && newton < hi {
-                newton
+            let du = f / speed;
+            let newton = u - du;
+            if speed > 0.0 && newton > lo && newton < hi {
+                // Taylor: the step leaves a residual of ½ s″(ξ) du², at most ½ |B″| du².
+                if 0.5 * bend * du * du <= tol {
+                    return newton;
+                }
+                u = newton;
             } else {
-                0.5 * (lo + hi)
-            };
+                u = 0.5 * (lo + hi);
+            }
             if hi - lo <= f64::EPSILON {
                 break;
             }
         }
-        (seg, u)
+        u
     }
 
     /// The segments the table was built for.
     pub fn segments(&self) -> &[CubicBezier] {
         &self.segments
+    }
+}
+
+/// Locates arc lengths in increasing order along an [`ArcLengthTable`]; from
+/// [`ArcLengthTable::walker`].
+#[derive(Debug, Clone)]
+pub struct ArcLengthWalker<'a> {
+    table: &'a ArcLengthTable,
+    /// The segment and table entry of the latest point's interval.
+    seg: usize,
+    k: usize,
+    /// The latest point: segment, parameter and arc length.
+    prev: Option<(usize, f64, f64)>,
+}
+
+impl ArcLengthWalker<'_> {
+    /// The point at arc length `s`, as [`ArcLengthTable::locate`] finds it (the same interval
+    /// of the table, and a parameter whose arc length is within the table's accuracy of `s`).
+    ///
+    /// # Performance
+    /// O(1) table steps per call when consecutive calls are a few table intervals apart or
+    /// less (as the plan's 1 cm samples are), a binary search otherwise or when `s` decreases;
+    /// and usually one Newton step fewer than `locate`: the solve starts from
+    /// u + δ/v − v′δ²/(2v³), the Taylor expansion of u(s) at the previous point
+    /// (v = |B′(u)|, v′ = B′·B″/v, δ the arc-length step).
+    pub fn locate(&mut self, s: f64) -> (usize, f64) {
+        let t = self.table;
+        let s = t.clamp(s);
+        let last = t.s.len() - 2;
+        if self.prev.is_some_and(|(_, _, ps)| s < ps) {
+            // Backwards: start again from the search's interval.
+            self.prev = None;
+            self.k = t.s.partition_point(|&x| x <= s).clamp(1, last + 1) - 1;
+            self.seg = t.offsets.partition_point(|&o| o <= self.k) - 1;
+        }
+        // The last entry k ≤ len − 2 with s[k] ≤ s, as locate's search finds it: a few steps
+        // forward (the next point is usually in the same interval or the next), then a
+        // search of the rest, so sparse queries cost what locate's do.
+        let mut steps = 0;
+        while self.k < last && t.s[self.k + 1] <= s {
+            self.k += 1;
+            steps += 1;
+            if steps == 4 {
+                self.k += t.s[self.k + 1..=last].partition_point(|&x| x <= s);
+                break;
+            }
+        }
+        if t.offsets[self.seg + 1] <= self.k {
+            self.seg += 1;
+            if t.offsets[self.seg + 1] <= self.k {
+                self.seg += t.offsets[self.seg + 1..].partition_point(|&o| o <= self.k);
+            }
+        }
+        let Some((seg, k)) = t.step_over_joint(self.seg, self.k) else {
+            self.prev = Some((self.seg, 1.0, s));
+            return (self.seg, 1.0);
+        };
+        let guess = self.prev.and_then(|(ps, pu, pa)| {
+            if ps != seg {
+                return None;
+            }
+            let b = &t.segments[seg];
+            let (d1, d2) = (b.deriv(pu), b.deriv2(pu));
+            let v = d1.norm();
+            let (step, bend) = ((s - pa) / v, d1.dot(&d2) / (v * v));
+            // Near a cusp (v → 0) the expansion is useless and Newton converges slowly from
+            // it: take the linear interpolation there, as locate does. NaN fails the test.
+            ((bend * step).abs() < 0.5).then_some(pu + step - 0.5 * bend * step * step)
+        });
+        let u = t.solve(seg, k, s, guess);
+        self.prev = Some((seg, u, s));
+        (seg, u)
     }
 }
 
@@ -336,6 +455,49 @@ mod tests {
         assert_eq!(t.locate(1e9), (1, 1.0));
         assert!(ArcLengthTable::new(&spline, 0.0).is_err());
         assert!(ArcLengthTable::new(&spline, f64::NAN).is_err());
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(300))]
+
+        /// The walker finds locate's interval, and a point as exact, for arc lengths in
+        /// increasing order: random steps, repeats, every joint, the ends, past the end, and
+        /// a step back.
+        #[test]
+        fn walker_agrees_with_locate(
+            pts in proptest::collection::vec((-5.0..5.0f64, -5.0..5.0f64), 3..7),
+            headings in (-3.0..3.0f64, -3.0..3.0f64),
+            // Mostly short steps, some over several table intervals.
+            steps in proptest::collection::vec(
+                proptest::prop_oneof![4 => 0.0..0.3f64, 1 => 0.3..4.0f64], 1..200),
+            back in 0.0..1.0f64,
+        ) {
+            let anchors: Vec<_> = pts.iter().map(|&(x, y)| Point2::new(x, y)).collect();
+            let Ok(spline) = Spline::fit(&anchors, headings.0, headings.1) else { return Ok(()) };
+            let t = ArcLengthTable::new(&spline, 1e-9).unwrap();
+            let total = t.total_length();
+            let mut queries: Vec<f64> = steps
+                .iter()
+                .scan(0.0, |s, &d| { *s += d * total / 20.0; Some(*s) })
+                .collect();
+            queries.extend((0..=spline.len()).filter_map(|i| t.segment_start(i)));
+            queries.sort_by(f64::total_cmp);
+            queries.push(total);
+            queries.push(total * 1.5);
+            queries.push(total * back);
+            queries.push(total);
+            let mut w = t.walker();
+            for &s in &queries {
+                let (seg, u) = w.locate(s);
+                let (want_seg, want_u) = t.locate(s);
+                proptest::prop_assert_eq!(seg, want_seg, "s = {}", s);
+                let sc = s.min(total);
+                let back = t.length_at(seg, u).unwrap();
+                proptest::prop_assert!((back - sc).abs() <= 1e-9, "s = {}: {} at u = {} vs {}", s, back, u, want_u);
+                let want = t.length_at(want_seg, want_u).unwrap();
+                proptest::prop_assert!((want - sc).abs() <= 1e-9, "locate, s = {}: {}", s, want);
+            }
+        }
     }
 
     #[test]

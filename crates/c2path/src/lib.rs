@@ -43,7 +43,9 @@ mod safe;
 mod search;
 mod spline;
 
-pub use arclength::{ArcLengthTable, DEFAULT_ACCURACY, MIN_ACCURACY, segment_length};
+pub use arclength::{
+    ArcLengthTable, ArcLengthWalker, DEFAULT_ACCURACY, MIN_ACCURACY, segment_length,
+};
 pub use bezier::CubicBezier;
 pub use clearance::{
     ClearanceOptions, ClearanceReport, DEFAULT_DISTANCE_ACCURACY, DEFAULT_INTERVAL_TOLERANCE,

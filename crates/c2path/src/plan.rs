@@ -573,9 +573,10 @@ pub fn sample(spline: &Spline, table: &ArcLengthTable, step: f64) -> Result<Vec<
             curvature: b.curvature(u),
         });
     };
+    let mut walker = table.walker();
     for i in 0..=n {
         let s = i as f64 * step;
-        let (seg, u) = table.locate(s);
+        let (seg, u) = walker.locate(s);
         push(s, seg, u);
     }
     if total - n as f64 * step > 1e-9 {
