@@ -235,14 +235,7 @@ impl ArcLengthTable {
     /// [`ArcLengthTable::walker`] gives the same points faster.
     pub fn locate(&self, s: f64) -> (usize, f64) {
         let s = self.clamp(s);
-        // The entry index of the interval containing s; the last entry of a segment and the
-        // first of the next share their s, so search the interior of the flat list.
-        let k = self
-            .s
-            .partition_point(|&x| x <= s)
-            .clamp(1, self.s.len() - 1)
-            - 1;
-        let seg = self.offsets.partition_point(|&o| o <= k) - 1;
+        let (seg, k) = self.search(s);
         match self.step_over_joint(seg, k) {
             Some((seg, k)) => (seg, self.solve(seg, k, s, None)),
             None => (seg, 1.0),
@@ -260,6 +253,19 @@ impl ArcLengthTable {
             k: 0,
             prev: None,
         }
+    }
+
+    /// The segment and entry index of the table interval holding the clamped `s`, by binary
+    /// search: the last entry before the final one with s[k] ≤ s (the last entry of a segment
+    /// and the first of the next share their s, so this searches the interior of the flat
+    /// list).
+    fn search(&self, s: f64) -> (usize, usize) {
+        let k = self
+            .s
+            .partition_point(|&x| x <= s)
+            .clamp(1, self.s.len() - 1)
+            - 1;
+        (self.offsets.partition_point(|&o| o <= k) - 1, k)
     }
 
     fn clamp(&self, s: f64) -> f64 {
@@ -365,26 +371,22 @@ impl ArcLengthWalker<'_> {
         if self.prev.is_some_and(|(_, _, ps)| s < ps) {
             // Backwards: start again from the search's interval.
             self.prev = None;
-            self.k = t.s.partition_point(|&x| x <= s).clamp(1, last + 1) - 1;
-            self.seg = t.offsets.partition_point(|&o| o <= self.k) - 1;
+            (self.seg, self.k) = t.search(s);
         }
         // The last entry k ≤ len − 2 with s[k] ≤ s, as locate's search finds it: a few steps
-        // forward (the next point is usually in the same interval or the next), then a
-        // search of the rest, so sparse queries cost what locate's do.
+        // forward (the next point is usually in the same interval or the next), then the
+        // search itself, so sparse queries cost what locate's do.
         let mut steps = 0;
         while self.k < last && t.s[self.k + 1] <= s {
-            self.k += 1;
-            steps += 1;
             if steps == 4 {
-                self.k += t.s[self.k + 1..=last].partition_point(|&x| x <= s);
+                (self.seg, self.k) = t.search(s);
                 break;
             }
+            self.k += 1;
+            steps += 1;
         }
-        if t.offsets[self.seg + 1] <= self.k {
+        while t.offsets[self.seg + 1] <= self.k {
             self.seg += 1;
-            if t.offsets[self.seg + 1] <= self.k {
-                self.seg += t.offsets[self.seg + 1..].partition_point(|&o| o <= self.k);
-            }
         }
         let Some((seg, k)) = t.step_over_joint(self.seg, self.k) else {
             self.prev = Some((self.seg, 1.0, s));
