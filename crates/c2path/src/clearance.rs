@@ -484,13 +484,22 @@ impl Obstacles {
 
     /// Distance from `p` to the complement of the map's rectangle: 0 outside or on its border.
     fn border_distance(&self, p: Vector) -> f64 {
-        let m = &self.map;
-        let d = (p.x - m.mins.x)
-            .min(m.maxs.x - p.x)
-            .min(p.y - m.mins.y)
-            .min(m.maxs.y - p.y);
+        let [left, right, bottom, top] = self.side_distances(p);
+        let d = left.min(right).min(bottom).min(top);
         // NaN (never reached from the public API) and outside both give 0.
         if d > 0.0 { d } else { 0.0 }
+    }
+
+    /// Signed distances from `p` to the four sides of the map's rectangle (left, right, bottom,
+    /// top), positive inside.
+    fn side_distances(&self, p: Vector) -> [f64; 4] {
+        let m = &self.map;
+        [
+            p.x - m.mins.x,
+            m.maxs.x - p.x,
+            p.y - m.mins.y,
+            m.maxs.y - p.y,
+        ]
     }
 
     /// `min(distance(p), cap)`; a non-finite point counts as outside the map (0).
@@ -523,16 +532,7 @@ impl Obstacles {
                 .all(|&q| aabb_point_distance(a.mins, a.maxs, q) < limit)
         };
         let Some(leaf) = near else {
-            let m = &self.map;
-            let sides: [fn(Vector, &Aabb) -> f64; 4] = [
-                |q, m| q.x - m.mins.x,
-                |q, m| m.maxs.x - q.x,
-                |q, m| q.y - m.mins.y,
-                |q, m| m.maxs.y - q.y,
-            ];
-            return sides
-                .iter()
-                .any(|side| pts.iter().all(|&q| side(q, m) < limit));
+            return (0..4).any(|side| pts.iter().all(|&q| self.side_distances(q)[side] < limit));
         };
         if self.starts.is_empty() {
             return self.rects.get(leaf as usize).is_some_and(within);
