@@ -34,10 +34,10 @@ use parry2d_f64::math::Vector;
 use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy, BvhNode};
 use parry2d_f64::query::PointQuery;
 
-use crate::bezier::CubicBezier;
+use crate::curve::CubicBezier;
+use crate::curve::Spline;
 use crate::error::{Error, Result, finite, positive};
-use crate::grid::{Occupancy, OccupancyGrid};
-use crate::spline::Spline;
+use crate::map::{Occupancy, OccupancyGrid};
 
 /// Distance slack (m) under which touching still counts as clear: a point at distance `d` from
 /// the obstacles clears a disk of radius `r` iff `d ≥ r − TOUCH_TOLERANCE`.
@@ -55,7 +55,7 @@ pub const DEFAULT_MAX_PIECES: usize = 1_000_000;
 
 // The largest |coordinate| (m) of a control point that the curve checks accept: 10¹², the
 // bound of the fit (defined with it, the earlier stage).
-pub use crate::spline::MAX_COORDINATE;
+use crate::curve::MAX_COORDINATE;
 
 /// Deepest subdivision of one Bezier segment: pieces of 2⁻⁴⁰ of its parameter range.
 const MAX_DEPTH: u32 = 40;

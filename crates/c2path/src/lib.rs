@@ -27,54 +27,44 @@
 //! ```
 #![warn(missing_docs)]
 
-mod arclength;
-mod bezier;
 mod clearance;
+mod curve;
 mod error;
-mod grid;
-mod maps;
-mod metrics;
+mod map;
 mod plan;
 mod profile;
 mod resample;
-#[cfg(feature = "ros")]
-mod rosmap;
-mod safe;
 mod search;
-mod spline;
 
-pub use arclength::{
-    ArcLengthTable, ArcLengthWalker, DEFAULT_ACCURACY, MIN_ACCURACY, segment_length,
-};
-pub use bezier::CubicBezier;
 pub use clearance::{
     ClearanceOptions, ClearanceReport, DEFAULT_DISTANCE_ACCURACY, DEFAULT_INTERVAL_TOLERANCE,
-    DEFAULT_MAX_PIECES, MAX_COORDINATE, Obstacles, TOUCH_TOLERANCE, Violation,
+    DEFAULT_MAX_PIECES, Obstacles, TOUCH_TOLERANCE, Violation,
+};
+pub use curve::{
+    ArcLengthTable, ArcLengthWalker, CubicBezier, CurveMetrics, DEFAULT_ACCURACY,
+    DEFAULT_CURVATURE_ACCURACY, DUPLICATE_TOLERANCE, MAX_ANCHORS, MAX_COORDINATE, MIN_ACCURACY,
+    Spline, curve_metrics, heading_vector, segment_length,
 };
 pub use error::{End, Error, Result};
-pub use grid::{MAX_MAP_CELLS, Occupancy, OccupancyGrid, Thresholds};
-pub use maps::{
-    MAX_FILE_BYTES, MAX_IMAGE_SIDE, Scenario, decode_image, load_image, load_movingai_map,
-    load_scenarios, movingai_cell, parse_movingai_map, parse_scenarios,
+pub use map::{
+    MAX_FILE_BYTES, MAX_IMAGE_SIDE, MAX_MAP_CELLS, Occupancy, OccupancyGrid, Scenario, Thresholds,
+    decode_image, load_image, load_movingai_map, load_scenarios, movingai_cell, parse_movingai_map,
+    parse_scenarios,
 };
-pub use metrics::{CurveMetrics, curve_metrics};
-pub use plan::{
-    LATTICE_CACHE, MAX_SAMPLES, Plan, PlanOptions, Planner, Pose, Sample, SearchStats, plan, sample,
-};
-pub use profile::{Profile, ProfileOptions, speed_profile};
-pub use resample::{Method, equidistant_points, regression_search, reproduce};
 #[cfg(feature = "ros")]
-pub use rosmap::{
+pub use map::{
     MAX_YAML_BYTES, MapMode, RosMapYaml, YAW_TOLERANCE, decode_ros_image, load_ros_map,
     parse_ros_yaml,
 };
-pub use safe::{DEFAULT_MAX_REFINEMENTS, SafeInputs, SafeReport, push_from_walls, safe_smooth};
+pub use plan::{
+    DEFAULT_MAX_REFINEMENTS, LATTICE_CACHE, MAX_SAMPLES, Plan, PlanOptions, Planner, Pose,
+    SafeInputs, SafeReport, Sample, SearchStats, plan, push_from_walls, safe_smooth, sample,
+};
+pub use profile::{Profile, ProfileOptions, speed_profile};
+pub use resample::{Method, equidistant_points, regression_search, reproduce};
 pub use search::{
     LatticePath, MAX_LATTICE_CELLS, MAX_WINDOW, Node, SNAP_RADIUS_CELLS, SearchAlgorithm,
     SearchLattice, Searcher,
-};
-pub use spline::{
-    DEFAULT_CURVATURE_ACCURACY, DUPLICATE_TOLERANCE, MAX_ANCHORS, Spline, heading_vector,
 };
 
 /// Re-export of the nalgebra version used in the public API.

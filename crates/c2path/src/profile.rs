@@ -274,7 +274,7 @@ pub struct Profile {
 /// O(n) time, five output vectors of n floats.
 pub fn speed_profile(s: &[f64], curvature: &[f64], options: &ProfileOptions) -> Result<Profile> {
     options.validate()?;
-    crate::metrics::check_samples(s, curvature, MAX_PROFILE_SAMPLES, "between 2 and 10⁷")?;
+    crate::curve::check_samples(s, curvature, MAX_PROFILE_SAMPLES, "between 2 and 10⁷")?;
     let n = s.len();
     let a = options.max_accel;
     let cap: Vec<f64> = curvature.iter().map(|&k| options.speed_cap(k)).collect();

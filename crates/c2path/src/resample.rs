@@ -3,9 +3,9 @@
 
 use nalgebra::Point2;
 
-use crate::arclength::ArcLengthTable;
+use crate::curve::ArcLengthTable;
+use crate::curve::{MAX_ANCHORS, Spline};
 use crate::error::{Error, Result, positive};
-use crate::spline::{MAX_ANCHORS, Spline};
 
 /// How the anchors of the final curve are chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]

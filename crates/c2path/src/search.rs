@@ -15,7 +15,7 @@
 use nalgebra::{Point2, Vector2};
 
 use crate::error::{End, Error, Result, positive};
-use crate::grid::{MAX_MAP_CELLS, OccupancyGrid};
+use crate::map::{MAX_MAP_CELLS, OccupancyGrid};
 
 /// The largest number of search cells a lattice may have (the same bound as for maps).
 pub const MAX_LATTICE_CELLS: usize = MAX_MAP_CELLS;

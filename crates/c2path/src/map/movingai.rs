@@ -1,141 +1,12 @@
-//! Stage 1 (loaders): PNG / PGM images and MovingAI `.map` / `.map.scen` benchmark files.
-//!
-//! Every loader bounds what it allocates by [`MAX_MAP_CELLS`] before decoding, so a corrupt or
-//! hostile header (a "decompression bomb") is an error, not an out-of-memory abort.
+//! MovingAI grid benchmarks: `.map` files and their `.map.scen` scenarios.
 
-use std::io::Cursor;
 use std::path::Path;
 
 use nalgebra::Point2;
 
+use super::file::{excerpt, read_text, with_path};
+use super::grid::{Occupancy, OccupancyGrid, check_dimensions};
 use crate::error::{Error, Result};
-use crate::grid::{MAX_MAP_CELLS, Occupancy, OccupancyGrid, Thresholds, check_dimensions};
-
-/// The largest map or scenario file the loaders read (64 MiB).
-pub const MAX_FILE_BYTES: u64 = 64 << 20;
-
-/// The largest side of an image map, in pixels.
-pub const MAX_IMAGE_SIDE: u32 = 1 << 14;
-
-/// Reads a whole file, refusing anything larger than [`MAX_FILE_BYTES`].
-pub(crate) fn read_bounded(path: &Path) -> Result<Vec<u8>> {
-    read_at_most(path, MAX_FILE_BYTES)
-}
-
-/// Reads a whole file, refusing anything larger than `limit` bytes.
-pub(crate) fn read_at_most(path: &Path, limit: u64) -> Result<Vec<u8>> {
-    use std::io::Read;
-    let bad = |e: std::io::Error| Error::BadMap {
-        reason: format!("{}: {e}", shown(path)),
-    };
-    let file = std::fs::File::open(path).map_err(bad)?;
-    let mut bytes = Vec::new();
-    file.take(limit.saturating_add(1))
-        .read_to_end(&mut bytes)
-        .map_err(bad)?;
-    if bytes.len() as u64 > limit {
-        return Err(Error::BadMap {
-            reason: format!("{}: larger than the limit of {limit} bytes", shown(path)),
-        });
-    }
-    Ok(bytes)
-}
-
-/// Decodes a PNG or PGM/PPM image into an occupancy grid (colour images via luma; see
-/// [`Thresholds`] for the classification).
-///
-/// `resolution` is metres per pixel, `origin` the world position of the bottom-left corner.
-///
-/// # Errors
-/// [`Error::BadMap`] if the bytes are not a supported, intact image, or its header claims more
-/// than [`MAX_MAP_CELLS`] pixels (checked before any pixel buffer is allocated); otherwise as
-/// [`OccupancyGrid::from_luma`].
-pub fn decode_image(
-    bytes: &[u8],
-    resolution: f64,
-    origin: Point2<f64>,
-    thresholds: Thresholds,
-) -> Result<OccupancyGrid> {
-    let luma = decode_bounded(bytes)?.into_luma8();
-    let (w, h) = luma.dimensions();
-    OccupancyGrid::from_luma(
-        w as usize,
-        h as usize,
-        luma.as_raw(),
-        resolution,
-        origin,
-        thresholds,
-    )
-}
-
-/// Decodes a PNG or PGM/PPM image, refusing one whose header claims more than
-/// [`MAX_MAP_CELLS`] pixels or a side over [`MAX_IMAGE_SIDE`] before any pixel buffer is
-/// allocated.
-pub(crate) fn decode_bounded(bytes: &[u8]) -> Result<image::DynamicImage> {
-    let bad = |e: image::ImageError| Error::BadMap {
-        reason: match e {
-            // The decoders' own words ("failed to fill whole buffer") do not say what is wrong.
-            image::ImageError::IoError(io) if io.kind() == std::io::ErrorKind::UnexpectedEof => {
-                "the image is truncated (the file ends before its last pixel)".into()
-            }
-            image::ImageError::Limits(_) => format!(
-                "the image is too large (the limits are {MAX_IMAGE_SIDE} pixels a side and \
-                 {MAX_MAP_CELLS} pixels)"
-            ),
-            e => excerpt(&e.to_string(), 300),
-        },
-    };
-    if bytes.is_empty() {
-        return Err(Error::BadMap {
-            reason: "the image file is empty".into(),
-        });
-    }
-    let mut reader = image::ImageReader::new(Cursor::new(bytes))
-        .with_guessed_format()
-        .map_err(|e| Error::BadMap {
-            reason: e.to_string(),
-        })?;
-    if reader.format().is_none() {
-        return Err(Error::BadMap {
-            reason: "not a PNG or PGM image".into(),
-        });
-    }
-    let mut limits = image::Limits::default();
-    limits.max_image_width = Some(MAX_IMAGE_SIDE);
-    limits.max_image_height = Some(MAX_IMAGE_SIDE);
-    // RGBA16 is the widest pixel these formats decode to: 8 bytes per pixel.
-    limits.max_alloc = Some(MAX_MAP_CELLS as u64 * 8);
-    reader.limits(limits.clone());
-    let (w, h) = reader.into_dimensions().map_err(bad)?;
-    check_dimensions(w as usize, h as usize)?;
-    let mut reader = image::ImageReader::new(Cursor::new(bytes))
-        .with_guessed_format()
-        .map_err(|e| Error::BadMap {
-            reason: e.to_string(),
-        })?;
-    reader.limits(limits);
-    reader.decode().map_err(bad)
-}
-
-/// Loads a PNG or PGM map from a file; see [`decode_image`].
-///
-/// # Errors
-/// [`Error::BadMap`] if the file cannot be read; otherwise as [`decode_image`].
-pub fn load_image(
-    path: impl AsRef<Path>,
-    resolution: f64,
-    origin: Point2<f64>,
-    thresholds: Thresholds,
-) -> Result<OccupancyGrid> {
-    let path = path.as_ref();
-    let bytes = read_bounded(path)?;
-    decode_image(&bytes, resolution, origin, thresholds).map_err(|e| match e {
-        Error::BadMap { reason } => Error::BadMap {
-            reason: format!("{}: {reason}", shown(path)),
-        },
-        e => e,
-    })
-}
 
 /// Parses a MovingAI `.map` file (`type octile`, `height H`, `width W`, `map`, then H rows of
 /// W characters). `.`, `G` and `S` are passable; `@`, `O`, `T`, `W` are not.
@@ -145,7 +16,7 @@ pub fn load_image(
 ///
 /// # Errors
 /// [`Error::BadMap`] with the line number for a wrong header, ragged or missing rows, or an
-/// unknown character; [`Error::MapTooLarge`] for dimensions past [`MAX_MAP_CELLS`].
+/// unknown character; [`Error::MapTooLarge`] for dimensions past [`MAX_MAP_CELLS`](crate::MAX_MAP_CELLS).
 pub fn parse_movingai_map(text: &str) -> Result<OccupancyGrid> {
     let bad = |line: usize, what: String| Error::BadMap {
         reason: format!("line {line}: {what}"),
@@ -336,46 +207,6 @@ pub fn load_scenarios(path: impl AsRef<Path>) -> Result<Vec<Scenario>> {
     parse_scenarios(&text).map_err(|e| with_path(e, path))
 }
 
-fn read_text(path: &Path) -> Result<String> {
-    String::from_utf8(read_bounded(path)?).map_err(|_| Error::BadMap {
-        reason: format!("{}: not a text file (invalid UTF-8)", shown(path)),
-    })
-}
-
-/// A file name as an error message shows it (see [`excerpt`]: a YAML file names its image).
-pub(crate) fn shown(path: &Path) -> String {
-    excerpt(&path.display().to_string(), 300)
-}
-
-/// A piece of the user's file as an error message quotes it: at most `max` characters, and
-/// control and other invisible characters (carriage returns, escapes, bidi overrides) escaped,
-/// so the message stays one short line that cannot rewrite the user's terminal.
-pub(crate) fn excerpt(text: &str, max: usize) -> String {
-    let mut out = String::new();
-    for (i, c) in text.chars().enumerate() {
-        if i == max {
-            out.push('…');
-            break;
-        }
-        let escaped: String = c.escape_debug().collect();
-        if c.is_control() || escaped.starts_with("\\u") {
-            out.push_str(&escaped);
-        } else {
-            out.push(c);
-        }
-    }
-    out
-}
-
-fn with_path(e: Error, path: &Path) -> Error {
-    match e {
-        Error::BadMap { reason } => Error::BadMap {
-            reason: format!("{}: {reason}", shown(path)),
-        },
-        e => e,
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -453,29 +284,5 @@ mod tests {
             }
             other => panic!("{other:?}"),
         }
-    }
-
-    #[test]
-    fn images_decode_and_corrupt_ones_fail() {
-        let pgm = b"P5\n2 2\n255\n\x00\xff\xff\xff";
-        let g = decode_image(pgm, 0.1, Point2::origin(), Thresholds::default()).unwrap();
-        assert_eq!(g.get(0, 1), Some(Occupancy::Occupied));
-        assert_eq!(g.free_count(), 3);
-        for bytes in [
-            &b""[..],
-            b"P5\n2 2\n255\n\x00",
-            b"\x89PNG\r\n\x1a\nxx",
-            b"hello",
-        ] {
-            assert!(
-                matches!(
-                    decode_image(bytes, 0.1, Point2::origin(), Thresholds::default()),
-                    Err(Error::BadMap { .. })
-                ),
-                "{bytes:?}"
-            );
-        }
-        let huge = b"P5\n100000 100000\n255\n";
-        assert!(decode_image(huge, 0.1, Point2::origin(), Thresholds::default()).is_err());
     }
 }

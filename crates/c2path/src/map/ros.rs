@@ -34,9 +34,10 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::Point2;
 
+use super::file::{excerpt, read_at_most, read_bounded, shown};
+use super::grid::{Occupancy, OccupancyGrid, Thresholds};
+use super::image::decode_bounded;
 use crate::error::{Error, Result, finite, positive};
-use crate::grid::{Occupancy, OccupancyGrid, Thresholds};
-use crate::maps::{decode_bounded, excerpt, read_at_most, read_bounded, shown};
 
 /// The largest map_server YAML file read (64 KiB; real ones are a few hundred bytes).
 pub const MAX_YAML_BYTES: usize = 64 << 10;
@@ -305,7 +306,7 @@ pub fn load_ros_map(path: impl AsRef<Path>) -> Result<OccupancyGrid> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::grid::Thresholds;
+    use crate::map::Thresholds;
 
     const TB3: &str = "image: turtlebot3_world.pgm\nresolution: 0.050000\n\
         origin: [-10.000000, -10.000000, 0.000000]\nnegate: 0\n\

@@ -11,7 +11,7 @@
 
 use nalgebra::{Point2, Vector2};
 
-use crate::bezier::CubicBezier;
+use super::bezier::CubicBezier;
 use crate::error::{Error, Result, finite};
 
 /// The default relative accuracy of [`Spline::max_abs_curvature`]: 0.1 %.

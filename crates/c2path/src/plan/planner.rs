@@ -4,14 +4,14 @@ use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 
 use nalgebra::Point2;
 
-use crate::arclength::{ArcLengthTable, DEFAULT_ACCURACY};
+use super::safe::{DEFAULT_MAX_REFINEMENTS, SafeInputs, SafeReport, push_from_walls, safe_smooth};
 use crate::clearance::{ClearanceOptions, ClearanceReport, Obstacles, TOUCH_TOLERANCE};
+use crate::curve::{ArcLengthTable, DEFAULT_ACCURACY};
+use crate::curve::{DEFAULT_CURVATURE_ACCURACY, DUPLICATE_TOLERANCE, MAX_ANCHORS, Spline};
 use crate::error::{End, Error, Result, finite, positive};
-use crate::grid::OccupancyGrid;
+use crate::map::OccupancyGrid;
 use crate::resample::{Method, regression_search, reproduce};
-use crate::safe::{DEFAULT_MAX_REFINEMENTS, SafeInputs, SafeReport, push_from_walls, safe_smooth};
 use crate::search::{LatticePath, SearchAlgorithm, SearchLattice};
-use crate::spline::{DEFAULT_CURVATURE_ACCURACY, DUPLICATE_TOLERANCE, MAX_ANCHORS, Spline};
 
 /// The most samples a plan may ask for (`length / sample_step`): 10⁶, a 10 km path at 1 cm.
 ///

@@ -29,11 +29,11 @@
 
 use nalgebra::Point2;
 
-use crate::arclength::ArcLengthTable;
 use crate::clearance::{ClearanceOptions, ClearanceReport, Obstacles};
+use crate::curve::ArcLengthTable;
+use crate::curve::{DUPLICATE_TOLERANCE, Spline};
 use crate::error::{Result, positive};
 use crate::resample::anchor_gaps;
-use crate::spline::{DUPLICATE_TOLERANCE, Spline};
 
 /// Default number of refinement rounds before the dense fallback.
 pub const DEFAULT_MAX_REFINEMENTS: usize = 6;

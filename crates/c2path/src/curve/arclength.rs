@@ -9,9 +9,9 @@
 //! table and then refines the interpolated parameter with safeguarded Newton steps, so `locate`
 //! is exact to the same accuracy rather than to the interpolation error.
 
-use crate::bezier::CubicBezier;
+use super::bezier::CubicBezier;
+use super::spline::Spline;
 use crate::error::{Error, Result, finite};
-use crate::spline::Spline;
 
 /// The default accuracy (metres) of arc lengths: 1e-9 m, so the total length of any path
 /// longer than a millimetre is good to 1e-6 relative with a wide margin.
