@@ -45,15 +45,15 @@ fn bench_clearance(c: &mut Criterion<ThreadCpu>) {
     // The curves: the paper's reproduce plans on the maze, and plans for scenario queries on
     // the 512 map (robot one cell across).
     let opts = ClearanceOptions::default();
-    let maze_opts = PlanOptions::default().method(Method::Reproduce);
+    let maze_opts = PlanOptions::default().with_method(Method::Reproduce);
     let planner = Planner::new(maze.clone());
     let maze_curves: Vec<_> = settings
         .iter()
         .map(|&(s, g)| planner.plan(s, g, &maze_opts).unwrap().spline)
         .collect();
     let big_opts = PlanOptions::default()
-        .method(Method::Reproduce)
-        .robot_radius(0.5);
+        .with_method(Method::Reproduce)
+        .with_robot_radius(0.5);
     let big_planner = Planner::new(big.clone());
     let scen = load_scenarios(data("movingai/maze512-4-0.map.scen")).unwrap();
     let big_curves: Vec<_> = scen

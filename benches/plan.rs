@@ -30,7 +30,7 @@ fn bench_plan(c: &mut Criterion<ThreadCpu>) {
     let planner = Planner::new(grid);
     for (i, &(start, goal)) in settings.iter().enumerate() {
         for method in Method::ALL {
-            let opts = PlanOptions::default().method(method);
+            let opts = PlanOptions::default().with_method(method);
             let plan = planner.plan(start, goal, &opts).unwrap();
             eprintln!(
                 "setting {}, {method}: {} waypoints → {} anchors, {} expanded, length {:.3} m",

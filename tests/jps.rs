@@ -193,13 +193,13 @@ fn planner_with_jps_matches_astar_lengths() {
         ),
         (Pose::new(0.55, 0.575, 0.0), Pose::new(9.5, 7.925, 0.0)),
     ];
-    assert_eq!(PlanOptions::default().get_search(), SearchAlgorithm::AStar);
+    assert_eq!(PlanOptions::default().search(), SearchAlgorithm::AStar);
     for (start, goal) in settings {
         for method in Method::ALL {
-            let opts = PlanOptions::default().method(method);
+            let opts = PlanOptions::default().with_method(method);
             let a = planner.plan(start, goal, &opts).unwrap();
             let j = planner
-                .plan(start, goal, &opts.clone().search(SearchAlgorithm::Jps))
+                .plan(start, goal, &opts.clone().with_search(SearchAlgorithm::Jps))
                 .unwrap();
             assert!(
                 (a.search.lattice_length - j.search.lattice_length).abs() < 1e-9,

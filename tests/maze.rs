@@ -16,7 +16,7 @@ fn reproduce_is_smoother_than_raw_in_both_settings() {
     for (i, &(start, goal)) in settings.iter().enumerate() {
         let k = |m| {
             let plan = planner
-                .plan(start, goal, &PlanOptions::default().method(m))
+                .plan(start, goal, &PlanOptions::default().with_method(m))
                 .unwrap();
             plan.max_abs_curvature
         };
@@ -34,9 +34,9 @@ fn reproduce_anchors_are_equidistant_on_the_first_curve() {
     let (planner, settings) = maze();
     let (start, goal) = settings[0];
     // The paper's reproduce method (the default is now `safe`, which refines these anchors).
-    let opts = PlanOptions::default().method(Method::Reproduce);
+    let opts = PlanOptions::default().with_method(Method::Reproduce);
     let raw = planner
-        .plan(start, goal, &opts.clone().method(Method::Raw))
+        .plan(start, goal, &opts.clone().with_method(Method::Raw))
         .unwrap();
     let plan = planner.plan(start, goal, &opts).unwrap();
     assert_eq!(plan.anchors[0], start.position);
@@ -69,7 +69,7 @@ fn regression_keeps_a_subsequence_with_long_hops() {
             .plan(
                 start,
                 goal,
-                &PlanOptions::default().method(Method::Regression),
+                &PlanOptions::default().with_method(Method::Regression),
             )
             .unwrap();
         let w = &plan.waypoints;
@@ -108,7 +108,7 @@ fn samples_cover_the_curve_at_the_requested_step() {
     let (planner, settings) = maze();
     let (start, goal) = settings[1];
     let plan = planner
-        .plan(start, goal, &PlanOptions::default().sample_step(0.05))
+        .plan(start, goal, &PlanOptions::default().with_sample_step(0.05))
         .unwrap();
     let n = plan.samples.len();
     assert_eq!(n, (plan.length / 0.05).floor() as usize + 2);
@@ -137,8 +137,10 @@ fn replanning_with_cached_lattices_gives_the_fresh_planners_plans() {
     let options: Vec<PlanOptions> = [(0.2, 0.2), (0.2, 0.1), (0.15, 0.15), (0.25, 0.2)]
         .iter()
         .flat_map(|&(r, c)| {
-            let base = PlanOptions::default().robot_radius(r).cell_size(c);
-            [base.clone(), base.method(Method::Reproduce)]
+            let base = PlanOptions::default()
+                .with_robot_radius(r)
+                .with_cell_size(c);
+            [base.clone(), base.with_method(Method::Reproduce)]
         })
         .take(6)
         .collect();

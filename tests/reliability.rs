@@ -163,12 +163,12 @@ fn bad_option_values_are_named() {
     let d = PlanOptions::default;
     type Set = fn(PlanOptions, f64) -> PlanOptions;
     let setters: [(Set, &str); 6] = [
-        (|o, v| o.robot_radius(v), "robot radius"),
-        (|o, v| o.cell_size(v), "cell size"),
-        (|o, v| o.spacing(v), "spacing"),
-        (|o, v| o.sample_step(v), "sample step"),
-        (|o, v| o.accuracy(v), "accuracy"),
-        (|o, v| o.curvature_accuracy(v), "curvature accuracy"),
+        (|o, v| o.with_robot_radius(v), "robot radius"),
+        (|o, v| o.with_cell_size(v), "cell size"),
+        (|o, v| o.with_spacing(v), "spacing"),
+        (|o, v| o.with_sample_step(v), "sample step"),
+        (|o, v| o.with_accuracy(v), "accuracy"),
+        (|o, v| o.with_curvature_accuracy(v), "curvature accuracy"),
     ];
     for (set, name) in setters {
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 0.0, -0.0, -1.0] {
@@ -186,14 +186,19 @@ fn absurdly_small_sizes_hit_documented_limits_quickly() {
     let p = room();
     let t0 = Instant::now();
     // r = 1 µm (cell size follows): 4·10¹² search cells.
-    let e = plan_err(&p, a(), b(), &PlanOptions::default().robot_radius(1e-6));
+    let e = plan_err(
+        &p,
+        a(),
+        b(),
+        &PlanOptions::default().with_robot_radius(1e-6),
+    );
     assert!(matches!(e, Error::MapTooLarge { .. }), "{e:?}");
     assert_eq!(
         e.to_string(),
         "map too large: 1.20e13 cells exceeds the limit of 16777216"
     );
     // The robot spanning 4000 cells: the window limit.
-    let e = plan_err(&p, a(), b(), &PlanOptions::default().cell_size(1e-4));
+    let e = plan_err(&p, a(), b(), &PlanOptions::default().with_cell_size(1e-4));
     assert!(
         matches!(
             e,
@@ -205,7 +210,7 @@ fn absurdly_small_sizes_hit_documented_limits_quickly() {
         "{e:?}"
     );
     // A spacing of 1 nm: more than MAX_ANCHORS anchors.
-    let e = plan_err(&p, a(), b(), &PlanOptions::default().spacing(1e-9));
+    let e = plan_err(&p, a(), b(), &PlanOptions::default().with_spacing(1e-9));
     assert!(
         matches!(
             e,
@@ -217,7 +222,7 @@ fn absurdly_small_sizes_hit_documented_limits_quickly() {
         "{e:?}"
     );
     // A sample step of 1 nm: more than MAX_SAMPLES samples.
-    let e = plan_err(&p, a(), b(), &PlanOptions::default().sample_step(1e-9));
+    let e = plan_err(&p, a(), b(), &PlanOptions::default().with_sample_step(1e-9));
     assert!(
         matches!(
             e,
@@ -230,11 +235,16 @@ fn absurdly_small_sizes_hit_documented_limits_quickly() {
     );
     // Subnormal and huge values.
     for v in [f64::MIN_POSITIVE, 5e-324] {
-        let e = plan_err(&p, a(), b(), &PlanOptions::default().robot_radius(v));
+        let e = plan_err(&p, a(), b(), &PlanOptions::default().with_robot_radius(v));
         assert!(matches!(e, Error::MapTooLarge { .. }), "{v}: {e:?}");
     }
     // A robot larger than the map: the start pose is already in collision with the border.
-    let e = plan_err(&p, a(), b(), &PlanOptions::default().robot_radius(1e300));
+    let e = plan_err(
+        &p,
+        a(),
+        b(),
+        &PlanOptions::default().with_robot_radius(1e300),
+    );
     assert!(
         matches!(
             e,
@@ -246,7 +256,12 @@ fn absurdly_small_sizes_hit_documented_limits_quickly() {
         "{e:?}"
     );
     // r = f64::MAX: the default spacing 4 r overflows, and says so.
-    let e = plan_err(&p, a(), b(), &PlanOptions::default().robot_radius(f64::MAX));
+    let e = plan_err(
+        &p,
+        a(),
+        b(),
+        &PlanOptions::default().with_robot_radius(f64::MAX),
+    );
     assert_eq!(name_of(&e), "spacing");
     assert!(t0.elapsed() < Duration::from_secs(5), "{:?}", t0.elapsed());
 }
@@ -257,7 +272,7 @@ fn tiny_accuracy_is_clamped_not_a_hang() {
     let p = room();
     let t0 = Instant::now();
     let plan = p
-        .plan(a(), b(), &PlanOptions::default().accuracy(1e-300))
+        .plan(a(), b(), &PlanOptions::default().with_accuracy(1e-300))
         .unwrap();
     assert!(plan.length > 3.0);
     assert!(t0.elapsed() < Duration::from_secs(10), "{:?}", t0.elapsed());
@@ -425,7 +440,7 @@ fn decompression_bomb_headers_are_rejected_before_allocating() {
 
 #[test]
 fn maps_without_free_space_and_tiny_maps() {
-    let o = PlanOptions::default().robot_radius(0.05);
+    let o = PlanOptions::default().with_robot_radius(0.05);
     // No free cell: the start is blocked.
     let p = Planner::new(grid(&["####", "####", "####"], 0.1));
     let e = plan_err(&p, Pose::new(0.1, 0.1, 0.0), Pose::new(0.3, 0.2, 0.0), &o);
@@ -449,7 +464,7 @@ fn maps_without_free_space_and_tiny_maps() {
         let res = p.plan(
             Pose::new(0.25, 0.25, 0.0),
             Pose::new(0.75, 0.75, 0.0),
-            &PlanOptions::default().robot_radius(r),
+            &PlanOptions::default().with_robot_radius(r),
         );
         match res {
             Ok(plan) => {
@@ -467,7 +482,7 @@ fn maps_without_free_space_and_tiny_maps() {
         &p,
         Pose::new(0.05, 0.05, 0.0),
         Pose::new(0.35, 0.05, 0.0),
-        &o.robot_radius(1.0),
+        &o.with_robot_radius(1.0),
     );
     assert!(matches!(e, Error::InCollision { .. }), "{e:?}");
     // The search lattice alone says why.
@@ -727,7 +742,7 @@ fn goal_in_another_component_fails_fast() {
         g.set(256, i, Occupancy::Occupied);
     }
     let p = Planner::new(g);
-    let o = PlanOptions::default().robot_radius(0.025);
+    let o = PlanOptions::default().with_robot_radius(0.025);
     let t0 = Instant::now();
     let e = plan_err(&p, Pose::new(1.0, 1.0, 0.0), Pose::new(25.0, 25.0, 0.0), &o);
     match e {
@@ -758,7 +773,9 @@ fn worst_case_4096_squared_other_component() {
     for (r, windows) in [(0.2, 1024 * 1024), (0.05, n * n)] {
         for method in [Method::Reproduce, Method::Safe] {
             let t = Instant::now();
-            let o = PlanOptions::default().robot_radius(r).method(method);
+            let o = PlanOptions::default()
+                .with_robot_radius(r)
+                .with_method(method);
             let e = plan_err(
                 &p,
                 Pose::new(1.0, 1.0, 0.0),
@@ -922,8 +939,8 @@ fn regression_on_a_long_winding_path_is_bounded() {
     }
     let p = Planner::new(g);
     let o = PlanOptions::default()
-        .robot_radius(0.025)
-        .method(Method::Regression);
+        .with_robot_radius(0.025)
+        .with_method(Method::Regression);
     let t0 = Instant::now();
     let plan = p
         .plan(Pose::new(0.1, 0.1, 0.0), Pose::new(0.1, 9.95, 0.0), &o)
@@ -1038,11 +1055,11 @@ proptest! {
         } else {
             (Pose::new(s.0, s.1, s.2), Pose::new(t.0, t.1, t.2))
         };
-        let options = PlanOptions::default().robot_radius(r).cell_size(c).spacing(h).sample_step(ds).method(method);
+        let options = PlanOptions::default().with_robot_radius(r).with_cell_size(c).with_spacing(h).with_sample_step(ds).with_method(method);
         match Planner::new(g).plan(start, goal, &options) {
             Ok(plan) => {
-                let anchors = plan.spline.anchors();
-                assert_c2(&plan.spline, &anchors, start.heading, goal.heading);
+                // The plan's own anchors, not the spline's (which would compare with itself).
+                assert_c2(&plan.spline, &plan.anchors, start.heading, goal.heading);
                 prop_assert_eq!(plan.spline.start(), start.position);
                 prop_assert_eq!(plan.spline.end(), goal.position);
                 prop_assert!(plan.length.is_finite());
@@ -1091,21 +1108,24 @@ proptest! {
             s.sort_by(f64::total_cmp);
             s.dedup();
         }
-        let k = if sorted { k.iter().copied().cycle().take(s.len()).collect() } else { k };
+        let k: Vec<f64> = if sorted { k.iter().copied().cycle().take(s.len()).collect() } else { k };
+        // Unsorted inputs may have fewer curvatures than arc lengths: zip keeps the shorter.
+        let samples: Vec<c2path::Sample> =
+            s.iter().zip(&k).map(|(&s, &k)| c2path::Sample::from([s, 0.0, 0.0, 0.0, k])).collect();
         let options = c2path::ProfileOptions::default()
-            .wheel_radius(o[0])
-            .wheel_separation(o[1])
-            .max_speed(o[2])
-            .max_accel(o[3])
-            .max_lateral_accel(o[4])
-            .max_wheel_speed(o[5])
-            .start_speed(o[6])
-            .end_speed(o[7]);
-        match c2path::speed_profile(&s, &k, &options) {
+            .with_wheel_radius(o[0])
+            .with_wheel_separation(o[1])
+            .with_max_speed(o[2])
+            .with_max_accel(o[3])
+            .with_max_lateral_accel(o[4])
+            .with_max_wheel_speed(o[5])
+            .with_start_speed(o[6])
+            .with_end_speed(o[7]);
+        match c2path::speed_profile(&samples, &options) {
             Ok(p) => prop_assert!(p.v.iter().all(|v| v.is_finite() && *v >= 0.0)),
             Err(e) => { one_line(e); }
         }
-        if let Err(e) = c2path::curve_metrics(&s, &k) { one_line(e); }
+        if let Err(e) = c2path::curve_metrics(&samples) { one_line(e); }
     }
 
     /// Lattice construction with arbitrary radius and cell size: a typed error or a lattice

@@ -61,7 +61,7 @@ fn random_pose(rng: &mut Rng, planner: &Planner, r: f64) -> Pose {
 fn run(name: &str, grid: OccupancyGrid, queries: usize, seed: u64) -> Tally {
     let planner = Planner::new(grid);
     let opts = PlanOptions::default();
-    let r = opts.get_robot_radius();
+    let r = opts.robot_radius();
     let mut rng = Rng(seed);
     let mut t = Tally::default();
     while t.queries < queries {
@@ -74,7 +74,7 @@ fn run(name: &str, grid: OccupancyGrid, queries: usize, seed: u64) -> Tally {
             Ok(p) => p,
             Err(Error::NoPath { .. } | Error::Blocked { .. }) => {
                 // No lattice path: then the paper's method has none either.
-                let repro = planner.plan(start, goal, &opts.clone().method(Method::Reproduce));
+                let repro = planner.plan(start, goal, &opts.clone().with_method(Method::Reproduce));
                 assert!(
                     repro.is_err(),
                     "{name}: reproduce found a path where safe did not"
@@ -117,7 +117,9 @@ fn run(name: &str, grid: OccupancyGrid, queries: usize, seed: u64) -> Tally {
             .into_iter()
             .enumerate()
         {
-            let p = planner.plan(start, goal, &opts.clone().method(m)).unwrap();
+            let p = planner
+                .plan(start, goal, &opts.clone().with_method(m))
+                .unwrap();
             if !p.clearance.collision_free {
                 t.collide[i] += 1;
             }

@@ -71,21 +71,21 @@ fuzz_target!(|input: Input| {
     let (start, goal) = (pose(input.start), pose(input.goal));
     let r = input.robot_radius.get(|v| res * (v + 1.0) / 32.0);
     let mut options = PlanOptions::default()
-        .robot_radius(r)
-        .cell_size(input.cell_size.map(|c| c.get(|v| r * (v + 1.0) / 64.0)))
-        .spacing(input.spacing.map(|s| s.get(|v| r * (v + 1.0) / 16.0)))
-        .sample_step(
+        .with_robot_radius(r)
+        .with_cell_size(input.cell_size.map(|c| c.get(|v| r * (v + 1.0) / 64.0)))
+        .with_spacing(input.spacing.map(|s| s.get(|v| r * (v + 1.0) / 16.0)))
+        .with_sample_step(
             input
                 .sample_step
                 .get(|v| size.x.max(size.y) * (v + 1.0) / 2560.0),
         )
-        .method(Method::ALL[usize::from(input.method) % Method::ALL.len()])
-        .search(SearchAlgorithm::ALL[usize::from(input.search) % SearchAlgorithm::ALL.len()]);
+        .with_method(Method::ALL[usize::from(input.method) % Method::ALL.len()])
+        .with_search(SearchAlgorithm::ALL[usize::from(input.search) % SearchAlgorithm::ALL.len()]);
     if let Some(a) = input.accuracy {
-        options = options.accuracy(a.get(|v| 10f64.powi(-(v as i32 % 14))));
+        options = options.with_accuracy(a.get(|v| 10f64.powi(-(v as i32 % 14))));
     }
     if let Some(a) = input.curvature_accuracy {
-        options = options.curvature_accuracy(a.get(|v| 10f64.powi(-(v as i32 % 10))));
+        options = options.with_curvature_accuracy(a.get(|v| 10f64.powi(-(v as i32 % 10))));
     }
     let Ok(plan) = Planner::new(grid).plan(start, goal, &options) else {
         return;

@@ -10,8 +10,8 @@ use std::time::Instant;
 
 use c2path::nalgebra::Point2;
 use c2path::{
-    Error, Method, OccupancyGrid, Plan, PlanOptions, Planner, Pose, SearchAlgorithm, SearchLattice,
-    Searcher, Thresholds,
+    Error, Method, OccupancyGrid, PlanOptions, PlanReport, Planner, Pose, SearchAlgorithm,
+    SearchLattice, Searcher, Thresholds,
 };
 use clap::{Parser, Subcommand};
 use serde_json::{Value, json};
@@ -59,26 +59,26 @@ struct PlanArgs {
     #[arg(long, default_value_t = 1)]
     setting: usize,
     /// Robot radius r (m).
-    #[arg(long, default_value_t = 0.2, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = PlanOptions::default().robot_radius(), allow_hyphen_values = true)]
     robot_radius: f64,
     /// Search cell size c (m). Default: the robot radius.
     #[arg(long, allow_hyphen_values = true)]
     cell_size: Option<f64>,
     /// How the anchors are chosen: raw, regression, reproduce (the paper's) or safe
     /// (reproduce refined until the clearance is certified).
-    #[arg(long, default_value = "safe", value_parser = parse_method)]
+    #[arg(long, default_value_t = PlanOptions::default().method(), value_parser = parse_method)]
     method: Method,
     /// Anchor spacing h of the reproduce method (m). Default: 4 × robot radius.
     #[arg(long, allow_hyphen_values = true)]
     spacing: Option<f64>,
     /// Metres per pixel of an image map.
-    #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = DEFAULT_RESOLUTION, allow_hyphen_values = true)]
     resolution: f64,
     /// World position X,Y of the image's bottom-left corner (m).
     #[arg(long, value_parser = parse_xy, allow_hyphen_values = true)]
     origin: Option<Point2<f64>>,
     /// Arc-length step of the output samples (m).
-    #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = PlanOptions::default().sample_step(), allow_hyphen_values = true)]
     sample_step: f64,
     /// Write the result as JSON to FILE, or to stdout with `-`.
     #[arg(long, value_name = "FILE|-")]
@@ -100,7 +100,7 @@ struct BenchArgs {
     /// Its .map.scen scenario file.
     scen: PathBuf,
     /// The search: `astar` (the paper's) or `jps` (Jump Point Search, same optimal lengths).
-    #[arg(long, default_value = "astar", value_parser = parse_algorithm)]
+    #[arg(long, default_value = PlanOptions::default().search().name(), value_parser = parse_algorithm)]
     algorithm: SearchAlgorithm,
     /// Write per-query results as JSON to FILE, or to stdout with `-`.
     #[arg(long, value_name = "FILE|-")]
@@ -115,16 +115,17 @@ struct Failure {
 
 impl From<Error> for Failure {
     fn from(e: Error) -> Self {
-        let code = match e {
-            Error::Blocked { .. } | Error::InCollision { .. } | Error::NoPath { .. } => 3,
-            _ => 2,
-        };
+        let code = if e.is_no_path() { 3 } else { 2 };
         Failure {
             code,
             message: e.to_string(),
         }
     }
 }
+
+/// Metres per pixel of an image map when `--resolution` is not given: 5 cm, the usual
+/// resolution of ROS map_server maps (and of the bundled maze).
+const DEFAULT_RESOLUTION: f64 = 0.05;
 
 fn fail(message: impl Into<String>) -> Failure {
     Failure {
@@ -231,11 +232,12 @@ fn run_plan(args: &PlanArgs) -> Result<(), Failure> {
         }
     };
     let options = PlanOptions::default()
-        .robot_radius(args.robot_radius)
-        .cell_size(args.cell_size)
-        .spacing(args.spacing)
-        .method(args.method)
-        .sample_step(args.sample_step);
+        .with_robot_radius(args.robot_radius)
+        .with_cell_size(args.cell_size)
+        .with_spacing(args.spacing)
+        .with_method(args.method)
+        .with_sample_step(args.sample_step)
+        .with_profile(args.profile.options());
     options.validate()?;
     let t0 = Instant::now();
     let planner = Planner::new(grid);
@@ -256,24 +258,24 @@ fn run_plan(args: &PlanArgs) -> Result<(), Failure> {
         plan.anchors.len(),
         plan.search.expanded,
     );
-    let mut doc = plan_json(&plan, &options, start, goal, &map_name, ms);
-    // The speed profile (speed.rs) and the --png picture (render.rs).
-    let profile_options = args.profile.options();
-    let profile = speed::profile_of(&plan, &profile_options)?;
-    doc["profile"] = speed::profile_json(&profile, &profile_options);
-    let summary = format!("{summary}, travel time {:.2} s", profile.travel_time);
+    let report = PlanReport {
+        map: &map_name,
+        plan: &plan,
+        time_ms: ms,
+    };
+    let doc = serde_json::to_value(report).map_err(|e| fail(e.to_string()))?;
+    let summary = format!("{summary}, travel time {:.2} s", plan.profile.travel_time);
     if let Some(path) = &args.png {
         let picture = render::PlanPicture {
             path,
             map_name: &map_name,
             planner: &planner,
             options: &options,
-            profile_options: &profile_options,
             start,
             goal,
             compare: args.compare,
         };
-        render::plan_png(&picture, &plan, &profile)?;
+        render::plan_png(&picture, &plan)?;
     }
     write_outputs(args.json.as_deref(), &doc, &summary)
 }
@@ -295,70 +297,6 @@ fn write_outputs(json: Option<&str>, doc: &Value, summary: &str) -> Result<(), F
         None => println!("{summary}"),
     }
     Ok(())
-}
-
-fn xy(p: &Point2<f64>) -> Value {
-    json!([p.x, p.y])
-}
-
-fn plan_json(
-    plan: &Plan,
-    options: &PlanOptions,
-    start: Pose,
-    goal: Pose,
-    map: &str,
-    ms: f64,
-) -> Value {
-    json!({
-        "map": map,
-        "method": plan.method.name(),
-        "robot_radius": options.get_robot_radius(),
-        "spacing": plan.spacing,
-        "start": [start.position.x, start.position.y, start.heading],
-        "goal": [goal.position.x, goal.position.y, goal.heading],
-        "search": {
-            "cell_size": plan.search.cell_size,
-            "window": plan.search.window,
-            "expanded": plan.search.expanded,
-            "lattice_length": plan.search.lattice_length,
-        },
-        "waypoints": plan.waypoints.iter().map(xy).collect::<Vec<_>>(),
-        "anchors": plan.anchors.iter().map(xy).collect::<Vec<_>>(),
-        "segments": plan
-            .spline
-            .segments()
-            .iter()
-            .map(|s| s.points.iter().map(xy).collect::<Vec<_>>())
-            .collect::<Vec<_>>(),
-        "length": plan.length,
-        "max_abs_curvature": plan.max_abs_curvature,
-        "samples": plan
-            .samples
-            .iter()
-            .map(|s| json!([s.s, s.x, s.y, s.heading, s.curvature]))
-            .collect::<Vec<_>>(),
-        "clearance": {
-            "robot_radius": plan.clearance.robot_radius,
-            "min_distance": plan.clearance.min_distance,
-            "collision_free": plan.clearance.collision_free,
-            "certified": plan.clearance.certified,
-            "violations": plan
-                .clearance
-                .violations
-                .iter()
-                .map(|v| json!({"s_from": v.s_from, "s_to": v.s_to, "min_distance": v.min_distance}))
-                .collect::<Vec<_>>(),
-        },
-        "safe": plan.safe.map(|s| json!({
-            "margin": s.margin,
-            "rounds": s.rounds,
-            "refined_regions": s.refined_regions,
-            "added_anchors": s.added_anchors,
-            "fallback": s.fallback,
-            "pushed": s.pushed,
-        })),
-        "time_ms": ms,
-    })
 }
 
 fn parse_algorithm(s: &str) -> Result<SearchAlgorithm, String> {

@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use c2path::{
-    CurveMetrics, Method, Plan, PlanOptions, Planner, Pose, Profile, ProfileOptions, curve_metrics,
+    CurveMetrics, Method, Plan, PlanOptions, Planner, Pose, ProfileOptions, curve_metrics,
 };
 use serde_json::{Value, json};
 
@@ -28,7 +28,6 @@ pub struct PaperArgs {
 struct Row {
     plan: Plan,
     metrics: CurveMetrics,
-    profile: Profile,
 }
 
 impl Row {
@@ -48,7 +47,7 @@ impl Row {
             "collision_free": c.collision_free,
             "certified": c.certified,
             "violations": c.violations.len(),
-            "travel_time": self.profile.travel_time,
+            "travel_time": self.plan.profile.travel_time,
             "anchors": self.plan.anchors.len(),
         })
     }
@@ -72,7 +71,8 @@ pub fn run(args: &PaperArgs) -> Result<(), Failure> {
     let maze = bundled::maze().map_err(|e| fail(format!("bundled maze: {e}")))?;
     let options = PlanOptions::default(); // r = 0.2 m (Ø 0.4 m), h = 4r, 1 cm samples
     let profile_options = args.profile.options();
-    profile_options.validate()?;
+    let options = options.with_profile(profile_options.clone());
+    options.validate()?;
     let planner = Planner::new(maze.grid.clone());
     let mut settings = Vec::new();
     for n in [1, 2] {
@@ -81,16 +81,9 @@ pub fn run(args: &PaperArgs) -> Result<(), Failure> {
             .ok_or_else(|| fail(format!("the bundled maze has no setting {n}")))?;
         let mut rows = Vec::new();
         for m in Method::ALL {
-            let plan = planner.plan(s.start, s.goal, &options.clone().method(m))?;
-            let s_: Vec<f64> = plan.samples.iter().map(|p| p.s).collect();
-            let k: Vec<f64> = plan.samples.iter().map(|p| p.curvature).collect();
-            let metrics = curve_metrics(&s_, &k)?;
-            let profile = speed::profile_of(&plan, &profile_options)?;
-            rows.push(Row {
-                plan,
-                metrics,
-                profile,
-            });
+            let plan = planner.plan(s.start, s.goal, &options.clone().with_method(m))?;
+            let metrics = curve_metrics(&plan.samples)?;
+            rows.push(Row { plan, metrics });
         }
         settings.push(Setting {
             name: s.name.clone(),
@@ -105,20 +98,19 @@ pub fn run(args: &PaperArgs) -> Result<(), Failure> {
             title: format!(
                 "Bundled maze, Table I {}: raw / regression / reproduce / safe, r = {} m, h = {} m",
                 s.name,
-                options.get_robot_radius(),
-                options.get_spacing()
+                options.robot_radius(),
+                options.spacing()
             ),
             grid: planner.grid(),
             start: s.start,
             goal: s.goal,
-            robot_radius: options.get_robot_radius(),
+            robot_radius: options.robot_radius(),
             tracks: s
                 .rows
                 .iter()
                 .map(|r| Track {
                     name: r.name().to_owned(),
                     plan: &r.plan,
-                    profile: Some(&r.profile),
                 })
                 .collect(),
         };
@@ -128,9 +120,9 @@ pub fn run(args: &PaperArgs) -> Result<(), Failure> {
     let md_path = args.out.join("results.md");
     std::fs::write(&md_path, md).map_err(|e| fail(format!("{}: {e}", md_path.display())))?;
     let doc = json!({
-        "robot_radius": options.get_robot_radius(),
-        "spacing": options.get_spacing(),
-        "sample_step": options.get_sample_step(),
+        "robot_radius": options.robot_radius(),
+        "spacing": options.spacing(),
+        "sample_step": options.sample_step(),
         "settings": settings.iter().map(|s| json!({
             "name": s.name,
             "rows": s.rows.iter().map(Row::json).collect::<Vec<_>>(),
@@ -167,16 +159,16 @@ fn markdown(settings: &[Setting], options: &PlanOptions, p: &ProfileOptions) -> 
          Travel time: the time-optimal speed profile from rest to rest with v_max {} m/s, \
          a_max {} m/s², lateral a_max {} m/s², wheel radius {} m, wheel separation {} m, \
          wheel speed ≤ {} rad/s.\n",
-        options.get_robot_radius(),
-        2.0 * options.get_robot_radius(),
-        options.get_spacing(),
-        options.get_sample_step(),
-        p.get_max_speed(),
-        p.get_max_accel(),
-        p.get_max_lateral_accel(),
-        p.get_wheel_radius(),
-        p.get_wheel_separation(),
-        p.get_max_wheel_speed(),
+        options.robot_radius(),
+        2.0 * options.robot_radius(),
+        options.spacing(),
+        options.sample_step(),
+        p.max_speed(),
+        p.max_accel(),
+        p.max_lateral_accel(),
+        p.wheel_radius(),
+        p.wheel_separation(),
+        p.max_wheel_speed(),
     );
     for (i, s) in settings.iter().enumerate() {
         let _ = writeln!(
@@ -215,7 +207,7 @@ fn markdown(settings: &[Setting], options: &PlanOptions, p: &ProfileOptions) -> 
                 r.metrics.bending_energy,
                 c.min_distance,
                 free,
-                r.profile.travel_time,
+                r.plan.profile.travel_time,
             );
         }
         md.push('\n');
@@ -233,7 +225,7 @@ fn markdown(settings: &[Setting], options: &PlanOptions, p: &ProfileOptions) -> 
         ("max |κ|", |r| r.plan.max_abs_curvature),
         ("∫|dκ/ds| ds", |r| r.metrics.curvature_variation),
         ("∫κ² ds", |r| r.metrics.bending_energy),
-        ("travel time", |r| r.profile.travel_time),
+        ("travel time", |r| r.plan.profile.travel_time),
     ];
     let _ = writeln!(
         md,

@@ -8,10 +8,7 @@
 use std::path::Path;
 use std::sync::OnceLock;
 
-use c2path::{
-    Method, Occupancy, OccupancyGrid, Plan, PlanOptions, Planner, Pose, Profile, ProfileOptions,
-    Sample,
-};
+use c2path::{Method, Occupancy, OccupancyGrid, Plan, PlanOptions, Planner, Pose, Sample};
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
@@ -61,10 +58,8 @@ pub fn method_colour(name: &str) -> RGBColor {
 pub struct Track<'a> {
     /// Its name in the legend (the method).
     pub name: String,
-    /// The plan.
+    /// The plan (with its speed profile).
     pub plan: &'a Plan,
-    /// Its speed profile, if one was computed (one entry per plan sample).
-    pub profile: Option<&'a Profile>,
 }
 
 /// Everything in one picture.
@@ -190,7 +185,7 @@ pub fn render(scene: &Scene) -> Result<image::RgbImage, String> {
         plot_h = f64::from(MAX_MAP_HEIGHT);
     }
     let map_h = plot_h.round().max(80.0) as u32 + 2 * MAP_MARGIN + MAP_X_AXIS + caption;
-    let has_speed = scene.tracks.iter().any(|t| t.profile.is_some());
+    let has_speed = !scene.tracks.is_empty();
     let height = HEADER + rows * map_h + KAPPA_PANEL + if has_speed { SPEED_PANEL } else { 0 };
     let mut buf = vec![255u8; (width * height * 3) as usize];
     {
@@ -314,9 +309,7 @@ fn draw_map(
             "{}: {:.2} m, max |κ| {:.2} 1/m, min clearance {:.3} m",
             track.name, p.length, p.max_abs_curvature, p.clearance.min_distance
         );
-        if let Some(prof) = track.profile {
-            caption.push_str(&format!(", {:.1} s", prof.travel_time));
-        }
+        caption.push_str(&format!(", {:.1} s", p.profile.travel_time));
         builder.caption(caption, font(16.0).color(&caption_colour));
     }
     let mut chart = builder.build_cartesian_2d(x0..x1, y0..y1).map_err(err)?;
@@ -618,23 +611,19 @@ fn draw_speed(area: &Area, scene: &Scene) -> Result<(), String> {
     let vmax = scene
         .tracks
         .iter()
-        .filter_map(|t| t.profile)
-        .flat_map(|p| &p.v)
+        .flat_map(|t| &t.plan.profile.v)
         .fold(0.0_f64, |m, &v| m.max(v))
         .max(0.05);
     let times: Vec<String> = scene
         .tracks
         .iter()
-        .filter_map(|t| {
-            t.profile
-                .map(|p| format!("{} {:.1} s", t.name, p.travel_time))
-        })
+        .map(|t| format!("{} {:.1} s", t.name, t.plan.profile.travel_time))
         .collect();
     let caption = format!("time-optimal speed; travel time: {}", times.join(", "));
     let mut chart = along_path_chart(area, caption, smax, 0.0..vmax * 1.15, "v (m/s)")?;
     let single = scene.tracks.len() == 1;
     for t in &scene.tracks {
-        let Some(p) = t.profile else { continue };
+        let p = &t.plan.profile;
         let colour = track_colour(t, single);
         chart
             .draw_series(LineSeries::new(
@@ -656,8 +645,6 @@ pub struct PlanPicture<'a> {
     pub planner: &'a Planner,
     /// The plan's options (with `compare`, every method is planned with them).
     pub options: &'a PlanOptions,
-    /// Speed limits.
-    pub profile_options: &'a ProfileOptions,
     /// Start pose.
     pub start: Pose,
     /// Goal pose.
@@ -666,13 +653,13 @@ pub struct PlanPicture<'a> {
     pub compare: bool,
 }
 
-/// `plan --png`: draws `plan` with its `profile`, or with `compare` every method planned on
-/// the same query.
+/// `plan --png`: draws `plan` with its speed profile, or with `compare` every method planned
+/// on the same query.
 ///
 /// # Errors
 /// A planning error of another method (with `compare`), a drawing or writing failure.
-pub fn plan_png(pic: &PlanPicture, plan: &Plan, profile: &Profile) -> Result<(), Failure> {
-    let r = pic.options.get_robot_radius();
+pub fn plan_png(pic: &PlanPicture, plan: &Plan) -> Result<(), Failure> {
+    let r = pic.options.robot_radius();
     let mut owned = Vec::new();
     if pic.compare {
         for m in Method::ALL {
@@ -680,26 +667,23 @@ pub fn plan_png(pic: &PlanPicture, plan: &Plan, profile: &Profile) -> Result<(),
                 plan.clone()
             } else {
                 pic.planner
-                    .plan(pic.start, pic.goal, &pic.options.clone().method(m))?
+                    .plan(pic.start, pic.goal, &pic.options.clone().with_method(m))?
             };
-            let prof = crate::speed::profile_of(&p, pic.profile_options)?;
-            owned.push((p, prof));
+            owned.push(p);
         }
     }
     let tracks = if pic.compare {
         owned
             .iter()
-            .map(|(p, prof)| Track {
+            .map(|p| Track {
                 name: p.method.name().to_owned(),
                 plan: p,
-                profile: Some(prof),
             })
             .collect()
     } else {
         vec![Track {
             name: plan.method.name().to_owned(),
             plan,
-            profile: Some(profile),
         }]
     };
     let title = if pic.compare {
@@ -715,7 +699,7 @@ pub fn plan_png(pic: &PlanPicture, plan: &Plan, profile: &Profile) -> Result<(),
             plan.length,
             plan.max_abs_curvature,
             plan.clearance.min_distance,
-            profile.travel_time
+            plan.profile.travel_time
         )
     };
     let scene = Scene {

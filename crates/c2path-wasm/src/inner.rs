@@ -86,16 +86,16 @@ impl Request {
     /// The core's error for an unknown method or a bad number.
     pub fn options(&self) -> Result<PlanOptions> {
         let mut o = PlanOptions::default()
-            .cell_size(self.cell_size)
-            .spacing(self.spacing);
+            .with_cell_size(self.cell_size)
+            .with_spacing(self.spacing);
         if let Some(r) = self.robot_radius {
-            o = o.robot_radius(r);
+            o = o.with_robot_radius(r);
         }
         if let Some(m) = &self.method {
-            o = o.method(m.parse::<Method>()?);
+            o = o.with_method(m.parse::<Method>()?);
         }
         if let Some(ds) = self.sample_step {
-            o = o.sample_step(ds);
+            o = o.with_sample_step(ds);
         }
         o.validate()?;
         Ok(o)
@@ -297,9 +297,9 @@ mod tests {
         }
         .options()
         .unwrap();
-        assert_eq!(o.get_robot_radius(), 0.3);
-        assert_eq!(o.get_cell_size(), 0.3);
-        assert_eq!(o.get_method(), Method::Raw);
+        assert_eq!(o.robot_radius(), 0.3);
+        assert_eq!(o.cell_size(), 0.3);
+        assert_eq!(o.method(), Method::Raw);
     }
 
     #[test]

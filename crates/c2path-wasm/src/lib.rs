@@ -31,8 +31,7 @@ pub mod inner;
 
 use c2path::nalgebra::Point2;
 use c2path::{
-    ClearanceReport, Method, OccupancyGrid, Plan, PlanOptions, Planner, ProfileOptions, SafeReport,
-    Thresholds,
+    ClearanceReport, Method, OccupancyGrid, Plan, PlanOptions, Planner, SafeReport, Thresholds,
 };
 use inner::{Failure, Request};
 use js_sys::{Array, Float64Array, Object, Reflect};
@@ -62,7 +61,7 @@ pub fn methods() -> Vec<String> {
 /// The name of the core's default method ([`PlanOptions::default`]).
 #[wasm_bindgen(js_name = defaultMethod)]
 pub fn default_method() -> String {
-    PlanOptions::default().get_method().name().to_string()
+    PlanOptions::default().method().name().to_string()
 }
 
 /// The version of this module (the workspace's, shared with the core crate).
@@ -365,17 +364,13 @@ fn plan_object(plan: &Plan) -> JsValue {
         "safe",
         plan.safe.as_ref().map_or(JsValue::NULL, safe_object),
     );
-    set(&o, "profile", profile_object(&s, &curvature));
+    set(&o, "profile", profile_object(&plan.profile));
     o
 }
 
-/// The core's time-optimal speed profile along the samples, for its default robot limits:
-/// `travelTime` (s) and `Float64Array`s `v`, `t`, `omega`, `omegaLeft`, `omegaRight` (one per
-/// sample); `null` if the core declines (e.g. a path of one sample).
-fn profile_object(s: &[f64], curvature: &[f64]) -> JsValue {
-    let Ok(p) = c2path::speed_profile(s, curvature, &ProfileOptions::default()) else {
-        return JsValue::NULL;
-    };
+/// The plan's speed profile: `travelTime` (s) and `Float64Array`s `v`, `t`, `omega`,
+/// `omegaLeft`, `omegaRight` (one per sample).
+fn profile_object(p: &c2path::Profile) -> JsValue {
     let o: JsValue = Object::new().into();
     set(&o, "travelTime", p.travel_time);
     set(&o, "v", f64s(&p.v));

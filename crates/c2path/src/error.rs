@@ -121,6 +121,53 @@ pub enum Error {
     },
 }
 
+impl Error {
+    /// A stable, machine-readable name of the variant, in kebab case: `"non-finite"`,
+    /// `"out-of-range"`, `"outside-map"`, `"blocked"`, `"in-collision"`, `"no-path"`,
+    /// `"start-equals-goal"`, `"map-too-large"`, `"empty-map"`, `"bad-map"`,
+    /// `"unknown-method"`, `"bad-anchors"`.
+    ///
+    /// The skins use it instead of matching on variants: the browser binding's `Error.kind`,
+    /// the Python package's `Error.kind`, the JSON of a failed plan. A name never changes once
+    /// released; a new variant gets a new name.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Error::NonFinite { .. } => "non-finite",
+            Error::OutOfRange { .. } => "out-of-range",
+            Error::OutsideMap { .. } => "outside-map",
+            Error::Blocked { .. } => "blocked",
+            Error::InCollision { .. } => "in-collision",
+            Error::NoPath { .. } => "no-path",
+            Error::StartEqualsGoal => "start-equals-goal",
+            Error::MapTooLarge { .. } => "map-too-large",
+            Error::EmptyMap { .. } => "empty-map",
+            Error::BadMap { .. } => "bad-map",
+            Error::UnknownMethod(..) => "unknown-method",
+            Error::BadAnchors { .. } => "bad-anchors",
+        }
+    }
+
+    /// The end of the query the error is about, for the errors that concern one.
+    pub fn end(&self) -> Option<End> {
+        match self {
+            Error::OutsideMap { end, .. }
+            | Error::Blocked { end, .. }
+            | Error::InCollision { end, .. } => Some(*end),
+            _ => None,
+        }
+    }
+
+    /// True if the query is valid but has no path: an end where the robot does not fit
+    /// ([`Error::Blocked`], [`Error::InCollision`]) or a goal that cannot be reached
+    /// ([`Error::NoPath`]). The CLI exits with 3 for these, 2 for every other error.
+    pub fn is_no_path(&self) -> bool {
+        matches!(
+            self,
+            Error::Blocked { .. } | Error::InCollision { .. } | Error::NoPath { .. }
+        )
+    }
+}
+
 /// `Result` with this crate's [`Error`](enum@Error).
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 

@@ -42,8 +42,8 @@ pub use clearance::{
 };
 pub use curve::{
     ArcLengthTable, ArcLengthWalker, CubicBezier, CurveMetrics, DEFAULT_ACCURACY,
-    DEFAULT_CURVATURE_ACCURACY, DUPLICATE_TOLERANCE, MAX_ANCHORS, MAX_COORDINATE, MIN_ACCURACY,
-    Spline, curve_metrics, heading_vector, segment_length,
+    DEFAULT_CURVATURE_ACCURACY, DUPLICATE_TOLERANCE, MAX_ANCHORS, MAX_COORDINATE, MAX_SAMPLES,
+    MIN_ACCURACY, Sample, Spline, curve_metrics, heading_vector, sample, segment_length,
 };
 pub use error::{End, Error, Result};
 pub use map::{
@@ -56,9 +56,11 @@ pub use map::{
     MAX_YAML_BYTES, MapMode, RosMapYaml, YAW_TOLERANCE, decode_ros_image, load_ros_map,
     parse_ros_yaml,
 };
+#[cfg(feature = "serde")]
+pub use plan::PlanReport;
 pub use plan::{
-    DEFAULT_MAX_REFINEMENTS, LATTICE_CACHE, MAX_SAMPLES, Plan, PlanOptions, Planner, Pose,
-    SafeInputs, SafeReport, Sample, SearchStats, plan, push_from_walls, safe_smooth, sample,
+    DEFAULT_MAX_REFINEMENTS, LATTICE_CACHE, Plan, PlanOptions, Planner, Pose, SafeOutcome,
+    SafeReport, SearchStats, plan, push_from_walls, safe_smooth,
 };
 pub use profile::{Profile, ProfileOptions, speed_profile};
 pub use resample::{Method, equidistant_points, regression_search, reproduce};

@@ -29,6 +29,7 @@
 //! the curvature may peak a little higher. With the planner's 1 cm sample step this is far
 //! below the slack of any real robot.
 
+use crate::curve::{Sample, check_samples};
 use crate::error::{Error, Result, finite, positive};
 
 /// The most samples [`speed_profile`] accepts (as many as a plan may have).
@@ -79,90 +80,90 @@ impl Default for ProfileOptions {
 
 impl ProfileOptions {
     /// Sets the wheel radius r_w (m).
-    pub fn wheel_radius(mut self, r: f64) -> Self {
+    pub fn with_wheel_radius(mut self, r: f64) -> Self {
         self.wheel_radius = r;
         self
     }
 
     /// Sets the wheel separation (track width) l_w (m).
-    pub fn wheel_separation(mut self, l: f64) -> Self {
+    pub fn with_wheel_separation(mut self, l: f64) -> Self {
         self.wheel_separation = l;
         self
     }
 
     /// Sets the top speed v_max (m/s).
-    pub fn max_speed(mut self, v: f64) -> Self {
+    pub fn with_max_speed(mut self, v: f64) -> Self {
         self.max_speed = v;
         self
     }
 
     /// Sets the tangential acceleration limit a_max (m/s²), for speeding up and braking.
-    pub fn max_accel(mut self, a: f64) -> Self {
+    pub fn with_max_accel(mut self, a: f64) -> Self {
         self.max_accel = a;
         self
     }
 
     /// Sets the lateral acceleration limit a_lat (m/s²): `|κ| v² ≤ a_lat`.
-    pub fn max_lateral_accel(mut self, a: f64) -> Self {
+    pub fn with_max_lateral_accel(mut self, a: f64) -> Self {
         self.max_lateral_accel = a;
         self
     }
 
     /// Sets the wheel angular speed limit ω_max (rad/s), for both wheels.
-    pub fn max_wheel_speed(mut self, w: f64) -> Self {
+    pub fn with_max_wheel_speed(mut self, w: f64) -> Self {
         self.max_wheel_speed = w;
         self
     }
 
     /// Sets the speed at the start (m/s, an upper bound).
-    pub fn start_speed(mut self, v: f64) -> Self {
+    pub fn with_start_speed(mut self, v: f64) -> Self {
         self.start_speed = v;
         self
     }
 
     /// Sets the speed at the goal (m/s, an upper bound).
-    pub fn end_speed(mut self, v: f64) -> Self {
+    pub fn with_end_speed(mut self, v: f64) -> Self {
         self.end_speed = v;
         self
     }
 
     /// The wheel radius r_w (m).
-    pub fn get_wheel_radius(&self) -> f64 {
+    pub fn wheel_radius(&self) -> f64 {
         self.wheel_radius
     }
 
     /// The wheel separation l_w (m).
-    pub fn get_wheel_separation(&self) -> f64 {
+    pub fn wheel_separation(&self) -> f64 {
         self.wheel_separation
     }
 
     /// The top speed (m/s).
-    pub fn get_max_speed(&self) -> f64 {
+    pub fn max_speed(&self) -> f64 {
         self.max_speed
     }
 
     /// The tangential acceleration limit (m/s²).
-    pub fn get_max_accel(&self) -> f64 {
+    pub fn max_accel(&self) -> f64 {
         self.max_accel
     }
 
     /// The lateral acceleration limit (m/s²).
-    pub fn get_max_lateral_accel(&self) -> f64 {
+    pub fn max_lateral_accel(&self) -> f64 {
         self.max_lateral_accel
     }
 
     /// The wheel angular speed limit (rad/s).
-    pub fn get_max_wheel_speed(&self) -> f64 {
+    pub fn max_wheel_speed(&self) -> f64 {
         self.max_wheel_speed
     }
 
     /// The start speed bound (m/s).
-    pub fn get_start_speed(&self) -> f64 {
+    pub fn start_speed(&self) -> f64 {
         self.start_speed
     }
 
     /// The end speed bound (m/s).
-    pub fn get_end_speed(&self) -> f64 {
+    pub fn end_speed(&self) -> f64 {
         self.end_speed
     }
 
@@ -222,10 +223,14 @@ impl ProfileOptions {
     }
 }
 
-/// A speed profile along a path: one entry per input sample.
+/// A speed profile along a path: one entry per input sample, and the limits it obeys.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Profile {
+    /// Total travel time (s): the last entry of `t`.
+    pub travel_time: f64,
+    /// The robot's limits the profile was computed for.
+    pub options: ProfileOptions,
     /// Forward speed v (m/s).
     pub v: Vec<f64>,
     /// Time at which the sample is passed (s); starts at 0.
@@ -236,59 +241,67 @@ pub struct Profile {
     pub omega_left: Vec<f64>,
     /// Right wheel angular speed ω_r (rad/s), eq. (1).
     pub omega_right: Vec<f64>,
-    /// Total travel time (s): the last entry of `t`.
-    pub travel_time: f64,
 }
 
-/// The time-optimal speed profile for samples at arc lengths `s` (m) with signed curvatures
-/// `curvature` (1/m); see the module docs for the limits and the method.
+/// The time-optimal speed profile along `samples` (their arc lengths and signed curvatures;
+/// the planner's [`Plan::samples`](crate::Plan::samples), which every plan already profiles
+/// as [`Plan::profile`](crate::Plan::profile)); see the module docs for the limits and the
+/// method.
 ///
 /// ```
-/// use c2path::{ProfileOptions, speed_profile};
+/// use c2path::{ProfileOptions, Sample, speed_profile};
 ///
+/// // Samples every centimetre of a path with constant curvature `k`.
+/// let path = |k: f64| -> Vec<Sample> {
+///     (0..=200).map(|i| Sample::from([f64::from(i) * 0.01, 0.0, 0.0, 0.0, k])).collect()
+/// };
 /// // 2 m straight, from rest to rest: accelerate at 0.5 m/s² to 0.5 m/s (0.25 m), cruise,
 /// // brake: 2/0.5 + 0.5/0.5 = 5 s.
-/// let s: Vec<f64> = (0..=200).map(|i| f64::from(i) * 0.01).collect();
-/// let p = speed_profile(&s, &vec![0.0; s.len()], &ProfileOptions::default())?;
+/// let p = speed_profile(&path(0.0), &ProfileOptions::default())?;
 /// assert!((p.travel_time - 5.0).abs() < 1e-9);
 /// // On a 0.5 m radius turn the lateral limit binds: √(0.3 · 0.5) ≈ 0.387 m/s.
-/// let o = ProfileOptions::default().start_speed(1.0).end_speed(1.0);
-/// let p = speed_profile(&s, &vec![2.0; s.len()], &o)?;
+/// let o = ProfileOptions::default().with_start_speed(1.0).with_end_speed(1.0);
+/// let p = speed_profile(&path(2.0), &o)?;
 /// assert!((p.v[100] - 0.15_f64.sqrt()).abs() < 1e-12);
 /// # Ok::<(), c2path::Error>(())
 /// ```
 ///
 /// # Arguments
-/// `s` must start anywhere and increase strictly; `curvature[i]` is the curvature at `s[i]`
-/// (left turns positive). The planner's samples (`Plan::samples`) give both.
+/// The samples' arc lengths may start anywhere and must increase strictly; each sample's
+/// curvature is the curvature at its arc length (left turns positive). Positions and
+/// headings are not read.
 ///
 /// # Returns
 /// Speeds, pass times, yaw rates and wheel speeds at every sample, and the travel time.
 ///
 /// # Errors
 /// As [`ProfileOptions::validate`]; [`Error::OutOfRange`] for fewer than two samples, more
-/// than 10⁷, slices of different lengths, or arc lengths that do not increase;
-/// [`Error::NonFinite`] for a NaN or infinite arc length or curvature.
+/// than 10⁷, or arc lengths that do not increase; [`Error::NonFinite`] for a NaN or infinite
+/// arc length or curvature.
 ///
 /// # Performance
 /// O(n) time, five output vectors of n floats.
-pub fn speed_profile(s: &[f64], curvature: &[f64], options: &ProfileOptions) -> Result<Profile> {
+pub fn speed_profile(samples: &[Sample], options: &ProfileOptions) -> Result<Profile> {
     options.validate()?;
-    crate::curve::check_samples(s, curvature, MAX_PROFILE_SAMPLES, "between 2 and 10⁷")?;
-    let n = s.len();
+    check_samples(samples, MAX_PROFILE_SAMPLES, "between 2 and 10⁷")?;
+    let n = samples.len();
+    let s = |i: usize| samples[i].s;
     let a = options.max_accel;
-    let cap: Vec<f64> = curvature.iter().map(|&k| options.speed_cap(k)).collect();
+    let cap: Vec<f64> = samples
+        .iter()
+        .map(|p| options.speed_cap(p.curvature))
+        .collect();
     let mut v = cap.clone();
     v[0] = v[0].min(options.start_speed);
     v[n - 1] = v[n - 1].min(options.end_speed);
     // Forward pass: v_{i+1}² ≤ v_i² + 2 a Δs.
     for i in 0..n - 1 {
-        let reach = (v[i] * v[i] + 2.0 * a * (s[i + 1] - s[i])).sqrt();
+        let reach = (v[i] * v[i] + 2.0 * a * (s(i + 1) - s(i))).sqrt();
         v[i + 1] = v[i + 1].min(reach);
     }
     // Backward pass: v_i² ≤ v_{i+1}² + 2 a Δs.
     for i in (0..n - 1).rev() {
-        let reach = (v[i + 1] * v[i + 1] + 2.0 * a * (s[i + 1] - s[i])).sqrt();
+        let reach = (v[i + 1] * v[i + 1] + 2.0 * a * (s(i + 1) - s(i))).sqrt();
         v[i] = v[i].min(reach);
     }
     let mut t = Vec::with_capacity(n);
@@ -297,26 +310,26 @@ pub fn speed_profile(s: &[f64], curvature: &[f64], options: &ProfileOptions) -> 
         // Inside the interval: the lower cap of its ends, but never below the end speeds (the
         // faster end may be above the slower end's cap).
         let inner = cap[i].min(cap[i + 1]).max(v[i]).max(v[i + 1]);
-        let dt = interval_time(v[i], v[i + 1], s[i + 1] - s[i], inner, a);
+        let dt = interval_time(v[i], v[i + 1], s(i + 1) - s(i), inner, a);
         t.push(t[i] + dt);
     }
     let mut omega = Vec::with_capacity(n);
     let mut omega_left = Vec::with_capacity(n);
     let mut omega_right = Vec::with_capacity(n);
-    for (&vi, &ki) in v.iter().zip(curvature) {
-        let (l, r) = options.wheel_speeds(vi, ki);
-        omega.push(vi * ki);
+    for (&vi, p) in v.iter().zip(samples) {
+        let (l, r) = options.wheel_speeds(vi, p.curvature);
+        omega.push(vi * p.curvature);
         omega_left.push(l);
         omega_right.push(r);
     }
-    let travel_time = t[n - 1];
     Ok(Profile {
+        travel_time: t[n - 1],
+        options: options.clone(),
         v,
         t,
         omega,
         omega_left,
         omega_right,
-        travel_time,
     })
 }
 
@@ -341,7 +354,12 @@ fn interval_time(v0: f64, v1: f64, ds: f64, cap: f64, a: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::curve::samples_from;
     use proptest::prelude::*;
+
+    fn speed_profile(s: &[f64], k: &[f64], o: &ProfileOptions) -> Result<Profile> {
+        super::speed_profile(&samples_from(s, k), o)
+    }
 
     fn line(len: f64, n: usize) -> Vec<f64> {
         (0..=n).map(|i| len * i as f64 / n as f64).collect()
@@ -387,7 +405,7 @@ mod tests {
         }
         // Flying start and finish: constant speed, time L / v.
         let s = line(2.0, 20);
-        let o = o.start_speed(0.5).end_speed(0.5);
+        let o = o.with_start_speed(0.5).with_end_speed(0.5);
         let p = speed_profile(&s, &[0.0; 21], &o).unwrap();
         assert!(close(p.travel_time, 4.0, 1e-12));
         assert!(p.omega.iter().all(|&w| w == 0.0));
@@ -439,7 +457,7 @@ mod tests {
         }
         // With a flying start and finish the whole arc is taken at the cap.
         let cap = o.speed_cap(4.0);
-        let o = o.start_speed(1.0).end_speed(1.0);
+        let o = o.with_start_speed(1.0).with_end_speed(1.0);
         let p = speed_profile(&line(1.0, 10), &[4.0; 11], &o).unwrap();
         assert!(close(p.travel_time, 1.0 / cap, 1e-12));
     }
@@ -478,10 +496,6 @@ mod tests {
             Err(Error::OutOfRange { .. })
         ));
         assert!(matches!(
-            speed_profile(&[0.0, 1.0], &[0.0], &o),
-            Err(Error::OutOfRange { .. })
-        ));
-        assert!(matches!(
             speed_profile(&[0.0, 0.0], &[0.0, 0.0], &o),
             Err(Error::OutOfRange { .. })
         ));
@@ -498,14 +512,14 @@ mod tests {
             Err(Error::NonFinite { .. })
         ));
         for bad in [
-            o.clone().max_speed(0.0),
-            o.clone().max_accel(-1.0),
-            o.clone().wheel_radius(f64::NAN),
-            o.clone().wheel_separation(f64::INFINITY),
-            o.clone().max_lateral_accel(0.0),
-            o.clone().max_wheel_speed(0.0),
-            o.clone().start_speed(-0.1),
-            o.clone().end_speed(f64::NAN),
+            o.clone().with_max_speed(0.0),
+            o.clone().with_max_accel(-1.0),
+            o.clone().with_wheel_radius(f64::NAN),
+            o.clone().with_wheel_separation(f64::INFINITY),
+            o.clone().with_max_lateral_accel(0.0),
+            o.clone().with_max_wheel_speed(0.0),
+            o.clone().with_start_speed(-0.1),
+            o.clone().with_end_speed(f64::NAN),
         ] {
             assert!(
                 speed_profile(&[0.0, 1.0], &[0.0, 0.0], &bad).is_err(),
@@ -527,14 +541,14 @@ mod tests {
         )
             .prop_map(|(r, l, v, a, lat, w, v0, v1)| {
                 ProfileOptions::default()
-                    .wheel_radius(r)
-                    .wheel_separation(l)
-                    .max_speed(v)
-                    .max_accel(a)
-                    .max_lateral_accel(lat)
-                    .max_wheel_speed(w)
-                    .start_speed(v0)
-                    .end_speed(v1)
+                    .with_wheel_radius(r)
+                    .with_wheel_separation(l)
+                    .with_max_speed(v)
+                    .with_max_accel(a)
+                    .with_max_lateral_accel(lat)
+                    .with_max_wheel_speed(w)
+                    .with_start_speed(v0)
+                    .with_end_speed(v1)
             })
     }
 
@@ -556,14 +570,14 @@ mod tests {
             let p = speed_profile(&s, &k, &o).unwrap();
             let n = s.len();
             let tol = 1e-9;
-            let a = o.get_max_accel();
+            let a = o.max_accel();
             for i in 0..n {
                 let v = p.v[i];
                 prop_assert!(v >= 0.0);
-                prop_assert!(v <= o.get_max_speed() * (1.0 + tol));
-                prop_assert!(k[i].abs() * v * v <= o.get_max_lateral_accel() * (1.0 + tol));
-                prop_assert!(p.omega_left[i].abs() <= o.get_max_wheel_speed() * (1.0 + tol));
-                prop_assert!(p.omega_right[i].abs() <= o.get_max_wheel_speed() * (1.0 + tol));
+                prop_assert!(v <= o.max_speed() * (1.0 + tol));
+                prop_assert!(k[i].abs() * v * v <= o.max_lateral_accel() * (1.0 + tol));
+                prop_assert!(p.omega_left[i].abs() <= o.max_wheel_speed() * (1.0 + tol));
+                prop_assert!(p.omega_right[i].abs() <= o.max_wheel_speed() * (1.0 + tol));
                 let cap = o.speed_cap(k[i]);
                 let reach = |j: usize| {
                     let d = (s[i] - s[j]).abs();
@@ -572,12 +586,12 @@ mod tests {
                 let held = close(v, cap, tol)
                     || (i > 0 && close(v, reach(i - 1), tol))
                     || (i + 1 < n && close(v, reach(i + 1), tol))
-                    || (i == 0 && close(v, o.get_start_speed(), tol))
-                    || (i == n - 1 && close(v, o.get_end_speed(), tol));
+                    || (i == 0 && close(v, o.start_speed(), tol))
+                    || (i == n - 1 && close(v, o.end_speed(), tol));
                 prop_assert!(held, "sample {} speed {} is not held down by anything", i, v);
             }
-            prop_assert!(p.v[0] <= o.get_start_speed() * (1.0 + tol) + 1e-15);
-            prop_assert!(p.v[n - 1] <= o.get_end_speed() * (1.0 + tol) + 1e-15);
+            prop_assert!(p.v[0] <= o.start_speed() * (1.0 + tol) + 1e-15);
+            prop_assert!(p.v[n - 1] <= o.end_speed() * (1.0 + tol) + 1e-15);
             for i in 0..n - 1 {
                 let ds = s[i + 1] - s[i];
                 let dv2 = (p.v[i + 1] * p.v[i + 1] - p.v[i] * p.v[i]).abs();

@@ -4,8 +4,11 @@ use nalgebra::{Point2, Vector2};
 
 /// A cubic Bezier segment `B(u) = Σ bᵢ(u) Pᵢ`, `u ∈ [0, 1]`, with the Bernstein basis
 /// `b₀ = (1−u)³, b₁ = 3u(1−u)², b₂ = 3u²(1−u), b₃ = u³` (eq. 4–5).
+///
+/// Serialised as the array of its four control points, `[[x, y], …]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(transparent))]
 pub struct CubicBezier {
     /// The four control points: start, two inner control points, end.
     pub points: [Point2<f64>; 4],

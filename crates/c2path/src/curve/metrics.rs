@@ -14,7 +14,8 @@
 //! grows to the true value as the step shrinks), the energy by the trapezoid rule (error
 //! `−L h² (κ²)''/12` for step h). The planner's 1 cm samples are the intended input.
 
-use crate::error::{Error, Result, finite};
+use super::sample::{Sample, check_samples};
+use crate::error::Result;
 
 /// Smoothness measures of a sampled path; see the module docs.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -31,80 +32,51 @@ pub struct CurveMetrics {
     pub bending_energy: f64,
 }
 
-/// The smoothness measures of samples at arc lengths `s` (m, strictly increasing) with
-/// curvatures `curvature` (1/m).
+/// The smoothness measures of `samples` (their arc lengths `s`, strictly increasing, and
+/// curvatures; the planner's [`Plan::samples`](crate::Plan::samples)).
 ///
 /// ```
+/// use c2path::Sample;
+///
 /// // A quarter circle of radius 0.5 m: κ = 2, no variation, ∫κ² ds = 4 · π/4.
-/// let s: Vec<f64> = (0..=100).map(|i| f64::from(i) * std::f64::consts::PI / 400.0).collect();
-/// let m = c2path::curve_metrics(&s, &vec![2.0; s.len()])?;
+/// let quarter: Vec<Sample> = (0..=100)
+///     .map(|i| Sample::from([f64::from(i) * std::f64::consts::PI / 400.0, 0.0, 0.0, 0.0, 2.0]))
+///     .collect();
+/// let m = c2path::curve_metrics(&quarter)?;
 /// assert_eq!(m.curvature_variation, 0.0);
 /// assert!((m.bending_energy - std::f64::consts::PI).abs() < 1e-12);
 /// # Ok::<(), c2path::Error>(())
 /// ```
 ///
 /// # Errors
-/// [`Error::OutOfRange`] for fewer than two samples, slices of different lengths, or arc
-/// lengths that do not increase; [`Error::NonFinite`] for a NaN or infinite value.
-pub fn curve_metrics(s: &[f64], curvature: &[f64]) -> Result<CurveMetrics> {
-    check_samples(s, curvature, usize::MAX, "at least 2")?;
-    let n = s.len();
+/// [`Error::OutOfRange`](crate::Error::OutOfRange) for fewer than two samples or arc lengths
+/// that do not increase; [`Error::NonFinite`](crate::Error::NonFinite) for a NaN or infinite
+/// arc length or curvature.
+pub fn curve_metrics(samples: &[Sample]) -> Result<CurveMetrics> {
+    check_samples(samples, usize::MAX, "at least 2")?;
     let mut variation = 0.0;
     let mut energy = 0.0;
-    for i in 0..n - 1 {
-        let (k0, k1) = (curvature[i], curvature[i + 1]);
+    for w in samples.windows(2) {
+        let (k0, k1) = (w[0].curvature, w[1].curvature);
         variation += (k1 - k0).abs();
-        energy += 0.5 * (k0 * k0 + k1 * k1) * (s[i + 1] - s[i]);
+        energy += 0.5 * (k0 * k0 + k1 * k1) * (w[1].s - w[0].s);
     }
     Ok(CurveMetrics {
-        length: s[n - 1] - s[0],
-        max_abs_curvature: curvature.iter().fold(0.0, |m, k| m.max(k.abs())),
+        length: samples[samples.len() - 1].s - samples[0].s,
+        max_abs_curvature: samples.iter().fold(0.0, |m, p| m.max(p.curvature.abs())),
         curvature_variation: variation,
         bending_energy: energy,
     })
 }
 
-/// Checks an arc-length / curvature sample pair: between 2 and `max` samples (`expected`
-/// says so in words), one curvature per arc length, every value finite, and strictly
-/// increasing arc lengths. Shared by [`curve_metrics`] and the speed profile.
-pub(crate) fn check_samples(
-    s: &[f64],
-    curvature: &[f64],
-    max: usize,
-    expected: &'static str,
-) -> Result<()> {
-    let n = s.len();
-    if !(2..=max).contains(&n) {
-        return Err(Error::OutOfRange {
-            name: "number of samples",
-            value: n as f64,
-            expected,
-        });
-    }
-    if curvature.len() != n {
-        return Err(Error::OutOfRange {
-            name: "number of curvature samples",
-            value: curvature.len() as f64,
-            expected: "one per arc-length sample",
-        });
-    }
-    for (&si, &ki) in s.iter().zip(curvature) {
-        finite("arc length", si)?;
-        finite("curvature", ki)?;
-    }
-    if let Some(w) = s.windows(2).find(|w| w[1] <= w[0]) {
-        return Err(Error::OutOfRange {
-            name: "arc length",
-            value: w[1],
-            expected: "must increase strictly from sample to sample",
-        });
-    }
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::curve::sample::samples_from;
+
+    fn curve_metrics(s: &[f64], curvature: &[f64]) -> Result<CurveMetrics> {
+        super::curve_metrics(&samples_from(s, curvature))
+    }
 
     fn grid(len: f64, n: usize) -> Vec<f64> {
         (0..=n).map(|i| len * i as f64 / n as f64).collect()
@@ -156,7 +128,6 @@ mod tests {
     #[test]
     fn bad_inputs_are_errors() {
         assert!(curve_metrics(&[0.0], &[0.0]).is_err());
-        assert!(curve_metrics(&[0.0, 1.0], &[0.0]).is_err());
         assert!(curve_metrics(&[0.0, 0.0], &[0.0, 0.0]).is_err());
         assert!(curve_metrics(&[0.0, 1.0], &[0.0, f64::NAN]).is_err());
         assert!(curve_metrics(&[0.0, f64::INFINITY], &[0.0, 0.0]).is_err());

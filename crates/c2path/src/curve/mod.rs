@@ -4,14 +4,18 @@
 mod arclength;
 mod bezier;
 mod metrics;
+mod sample;
 mod spline;
 
 pub use arclength::{
     ArcLengthTable, ArcLengthWalker, DEFAULT_ACCURACY, MIN_ACCURACY, segment_length,
 };
 pub use bezier::CubicBezier;
-pub(crate) use metrics::check_samples;
 pub use metrics::{CurveMetrics, curve_metrics};
+pub(crate) use sample::check_samples;
+#[cfg(test)]
+pub(crate) use sample::samples_from;
+pub use sample::{MAX_SAMPLES, Sample, sample};
 pub use spline::{
     DEFAULT_CURVATURE_ACCURACY, DUPLICATE_TOLERANCE, MAX_ANCHORS, MAX_COORDINATE, Spline,
     heading_vector,

@@ -34,8 +34,16 @@ pub const MAX_ANCHORS: usize = 1_000_000;
 pub const MAX_COORDINATE: f64 = 1e12;
 
 /// A C² chain of cubic Bezier segments, end to end.
+///
+/// Serialised as the array of its segments; deserialised through
+/// [`Spline::from_segments`], so a spline read from JSON keeps its invariants (at least one
+/// finite segment, end to end) like one built in code.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(try_from = "Vec<CubicBezier>", into = "Vec<CubicBezier>")
+)]
 pub struct Spline {
     segments: Vec<CubicBezier>,
 }
@@ -239,6 +247,20 @@ impl Spline {
             .iter()
             .map(|s| segment_max_abs_curvature(s, accuracy))
             .fold(0.0, f64::max)
+    }
+}
+
+impl TryFrom<Vec<CubicBezier>> for Spline {
+    type Error = Error;
+
+    fn try_from(segments: Vec<CubicBezier>) -> Result<Self> {
+        Spline::from_segments(segments)
+    }
+}
+
+impl From<Spline> for Vec<CubicBezier> {
+    fn from(spline: Spline) -> Self {
+        spline.segments
     }
 }
 

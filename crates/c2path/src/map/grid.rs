@@ -98,14 +98,39 @@ impl Thresholds {
 }
 
 /// An occupancy grid with a resolution (metres per cell) and an origin.
+///
+/// Deserialised through [`OccupancyGrid::new`], so a grid read from JSON is checked like one
+/// built in code (dimensions, cell count, resolution, origin).
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "RawGrid"))]
 pub struct OccupancyGrid {
     width: usize,
     height: usize,
     resolution: f64,
     origin: Point2<f64>,
     cells: Vec<Occupancy>,
+}
+
+/// The serialised fields of an [`OccupancyGrid`], before [`OccupancyGrid::new`] checks them.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawGrid {
+    width: usize,
+    height: usize,
+    resolution: f64,
+    origin: Point2<f64>,
+    cells: Vec<Occupancy>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<RawGrid> for OccupancyGrid {
+    type Error = Error;
+
+    fn try_from(g: RawGrid) -> Result<Self> {
+        OccupancyGrid::new(g.width, g.height, g.resolution, g.origin, g.cells)
+    }
 }
 
 impl OccupancyGrid {

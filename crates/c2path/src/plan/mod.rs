@@ -1,10 +1,14 @@
-//! Stage 9, the plan: the one-call pipeline (map, start and goal poses, options → path) and the
-//! safe method it runs by default.
+//! Stage 9, the plan: the settings, the planner (the one-call pipeline), the safe method it
+//! runs by default, and the plan it returns (the one schema of every skin).
 
+mod options;
 mod planner;
+mod report;
 mod safe;
 
-pub use planner::{
-    LATTICE_CACHE, MAX_SAMPLES, Plan, PlanOptions, Planner, Pose, Sample, SearchStats, plan, sample,
-};
-pub use safe::{DEFAULT_MAX_REFINEMENTS, SafeInputs, SafeReport, push_from_walls, safe_smooth};
+pub use options::{PlanOptions, Pose};
+pub use planner::{LATTICE_CACHE, Planner, plan};
+#[cfg(feature = "serde")]
+pub use report::PlanReport;
+pub use report::{Plan, SearchStats};
+pub use safe::{DEFAULT_MAX_REFINEMENTS, SafeOutcome, SafeReport, push_from_walls, safe_smooth};

@@ -27,13 +27,18 @@
 //! through the whole polyline sampled at 1/8 of a lattice step; if even that is not
 //! certified, the report says so (and [`SafeReport::fallback`] is set).
 
+use std::sync::Arc;
+
 use nalgebra::Point2;
 
+use super::options::{PlanOptions, Pose};
+use super::planner::Planner;
+use super::report::SearchStats;
 use crate::clearance::{ClearanceOptions, ClearanceReport, Obstacles};
-use crate::curve::ArcLengthTable;
-use crate::curve::{DUPLICATE_TOLERANCE, Spline};
+use crate::curve::{ArcLengthTable, DUPLICATE_TOLERANCE, Spline};
 use crate::error::{Result, positive};
 use crate::resample::anchor_gaps;
+use crate::search::{LatticePath, SearchLattice};
 
 /// Default number of refinement rounds before the dense fallback.
 pub const DEFAULT_MAX_REFINEMENTS: usize = 6;
@@ -139,42 +144,144 @@ fn fit(anchors: &mut Vec<Anchor>, hs: f64, hg: f64) -> Result<Spline> {
     Spline::fit(&pts, hs, hg)
 }
 
-/// The inputs of [`safe_smooth`] other than the waypoints.
-#[derive(Debug, Clone, Copy)]
-pub struct SafeInputs<'a> {
-    /// Start heading (rad).
-    pub start_heading: f64,
-    /// Goal heading (rad).
-    pub goal_heading: f64,
-    /// Reproduce spacing h (m).
-    pub spacing: f64,
-    /// Robot radius (m).
-    pub robot_radius: f64,
-    /// Arc-length accuracy (m).
-    pub accuracy: f64,
-    /// The map's obstacles.
-    pub obstacles: &'a Obstacles,
-    /// Settings of the certified check.
-    pub clearance: ClearanceOptions,
-    /// Refinement rounds before the dense fallback.
-    pub max_refinements: usize,
+/// What the safe method produced: the search it used, the waypoints it refined, the curve
+/// with its certified clearance report, and what it changed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SafeOutcome {
+    /// The lattice search that gave the waypoints (with or without the safety margin).
+    pub search: SearchStats,
+    /// The waypoints the curve refines: the lattice path's, recentred in narrow passages
+    /// (see [`push_from_walls`]) when no inflated lattice connected the poses.
+    pub waypoints: Vec<Point2<f64>>,
+    /// The final C² curve: it interpolates the start and goal with their headings.
+    pub spline: Spline,
+    /// Its certified clearance check.
+    pub clearance: ClearanceReport,
+    /// What the method changed, complete: margin, pushes, rounds, anchors, fallback.
+    pub report: SafeReport,
 }
 
-/// Clearance-aware smoothing of `waypoints` (see the module docs for the method and its
-/// guarantee). Returns the curve, its certified clearance report and what was changed.
+/// The safe method, from the query to a certified curve (see the module docs for the method
+/// and its guarantee): the lattice searched with the safety margin where one connects the
+/// poses (else the plain lattice, its waypoints pushed from the walls), then the reproduce
+/// curve refined until the clearance check proves it clear. [`Planner::plan`] runs it for
+/// [`Method::Safe`](crate::Method::Safe) and then measures and samples the curve.
 ///
 /// # Errors
-/// As [`Spline::fit`], [`ArcLengthTable::new`] and [`Obstacles::check_spline`];
-/// [`Error::OutOfRange`](crate::Error::OutOfRange) for a spacing or radius that is not
-/// positive.
+/// As [`Planner::plan`]: bad poses or options, an end in collision or outside the map, no
+/// lattice path, or a lattice too large.
 pub fn safe_smooth(
+    planner: &Planner,
+    start: Pose,
+    goal: Pose,
+    options: &PlanOptions,
+) -> Result<SafeOutcome> {
+    planner.check_query(start, goal, options)?;
+    let r = options.robot_radius();
+    let (lattice, path, margin) = search_with_margin(planner, start, goal, options)?;
+    let mut waypoints = path.waypoints(start.position, goal.position, lattice.cell_size());
+    let pushed = if margin == 0.0 {
+        push_from_walls(
+            &mut waypoints,
+            planner.obstacles(),
+            r,
+            options.safety_margin(),
+        )
+    } else {
+        0
+    };
+    // A push may bring a waypoint within rounding of its neighbour: the curve refines the
+    // polyline, which the duplicate does not change, and the fit would refuse it.
+    waypoints.dedup_by(|b, a| (*b - *a).norm() <= DUPLICATE_TOLERANCE);
+    let refinement = Refinement {
+        start_heading: start.heading,
+        goal_heading: goal.heading,
+        spacing: options.spacing(),
+        robot_radius: r,
+        accuracy: options.accuracy(),
+        obstacles: planner.obstacles(),
+        clearance: options.clearance(),
+        max_refinements: options.max_refinements(),
+    };
+    let (spline, clearance, mut report) = refine(&waypoints, &refinement)?;
+    report.margin = margin;
+    report.pushed = pushed;
+    Ok(SafeOutcome {
+        search: SearchStats::of(&lattice, &path),
+        waypoints,
+        spline,
+        clearance,
+        report,
+    })
+}
+
+/// The safe method's search: if the plain lattice connects the poses, the lattice inflated
+/// by the safety margin δ, first with the cell size c, then with c/2 (which can centre the
+/// window in a passage an odd number of cells wide), then both with δ/4; the plain lattice's
+/// path (margin 0) if none connects them.
+fn search_with_margin(
+    planner: &Planner,
+    start: Pose,
+    goal: Pose,
+    options: &PlanOptions,
+) -> Result<(Arc<SearchLattice>, LatticePath, f64)> {
+    let (a, b) = (start.position, goal.position);
+    let r = options.robot_radius();
+    let c = options.cell_size();
+    let (plain_key, plain) = planner.lattice(r, c, 0.0)?;
+    planner.keep(plain_key, &plain);
+    // The paper's lattice first: safe plans exactly where it has a path (the inflated
+    // lattices of cell size c are subsets of it), and an unreachable goal costs one
+    // search, not five.
+    let plain_path = plain.find_path_with(a, b, options.search())?;
+    let delta = options.safety_margin();
+    if delta > 0.0 {
+        for (margin, cell) in [
+            (delta, c),
+            (delta, c / 2.0),
+            (delta / 4.0, c),
+            (delta / 4.0, c / 2.0),
+        ] {
+            // A finer lattice may exceed the size limit: then it is just not tried.
+            let Ok((key, lattice)) = planner.lattice(r, cell, margin) else {
+                continue;
+            };
+            if let Ok(path) = lattice.find_path_with(a, b, options.search()) {
+                planner.keep(key, &lattice);
+                return Ok((lattice, path, margin));
+            }
+        }
+    }
+    Ok((plain, plain_path, 0.0))
+}
+
+/// The settings of the refinement, from the plan's options.
+#[derive(Debug, Clone, Copy)]
+struct Refinement<'a> {
+    start_heading: f64,
+    goal_heading: f64,
+    /// Reproduce spacing h (m).
+    spacing: f64,
+    robot_radius: f64,
+    /// Arc-length accuracy (m).
+    accuracy: f64,
+    obstacles: &'a Obstacles,
+    clearance: &'a ClearanceOptions,
+    max_refinements: usize,
+}
+
+/// Clearance-aware smoothing of `waypoints` (see the module docs): the reproduce curve,
+/// refined around every violation until certified or out of rounds, then the dense fallback.
+/// Returns the curve, its certified clearance report and what was changed (margin and pushes
+/// left for the caller, who did the search).
+fn refine(
     waypoints: &[Point2<f64>],
-    input: &SafeInputs<'_>,
+    input: &Refinement<'_>,
 ) -> Result<(Spline, ClearanceReport, SafeReport)> {
     positive("spacing", input.spacing)?;
     positive("robot radius", input.robot_radius)?;
     let (hs, hg, r) = (input.start_heading, input.goal_heading, input.robot_radius);
-    let check = |s: &Spline| input.obstacles.check_spline(s, r, &input.clearance);
+    let check = |s: &Spline| input.obstacles.check_spline(s, r, input.clearance);
     // The reproduce anchors (eq. 17–20), each with its waypoint parameter t = segment + u.
     let first = Spline::fit(waypoints, hs, hg)?;
     let table = ArcLengthTable::new(&first, input.accuracy)?;
