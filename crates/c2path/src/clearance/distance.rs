@@ -1,0 +1,212 @@
+//! Closed-form distances between points, segments, convex hulls and axis-aligned rectangles.
+
+use nalgebra::Point2;
+use parry2d_f64::bounding_volume::Aabb;
+use parry2d_f64::math::Vector;
+
+/// `p` as a parry vector.
+pub(super) fn v(p: Point2<f64>) -> Vector {
+    Vector::new(p.x, p.y)
+}
+
+// `sqrt(dx² + dy²)`, not `hypot`: the points reaching these are inside the map (the border
+// distance is taken first) and maps lie within 10⁹ m of the origin, so the squares cannot
+// overflow; glibc's `hypot`, which guards against that, was a fifth of a plan's time.
+
+/// Distance from `p` to the closed box `[mins, maxs]`: the gap on each axis (0 inside), as
+/// parry's `Aabb` point query clamps.
+pub(super) fn aabb_point_distance(mins: Vector, maxs: Vector, p: Vector) -> f64 {
+    let dx = (mins.x - p.x).max(p.x - maxs.x).max(0.0);
+    let dy = (mins.y - p.y).max(p.y - maxs.y).max(0.0);
+    (dx * dx + dy * dy).sqrt()
+}
+
+/// Distance between the closed boxes `[mins, maxs]` and `b`: the gap on each axis (0 where they
+/// overlap).
+pub(super) fn aabb_aabb_distance(mins: Vector, maxs: Vector, b: &Aabb) -> f64 {
+    let dx = (mins.x - b.maxs.x).max(b.mins.x - maxs.x).max(0.0);
+    let dy = (mins.y - b.maxs.y).max(b.mins.y - maxs.y).max(0.0);
+    (dx * dx + dy * dy).sqrt()
+}
+
+/// Distance from `c` to segment `ab`: its projection on the line, clamped to the segment.
+fn point_segment_distance(c: Vector, a: Vector, b: Vector) -> f64 {
+    let d = b - a;
+    let len2 = d.dot(d);
+    let t = if len2 > 0.0 {
+        ((c - a).dot(d) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (a + d * t - c).length()
+}
+
+/// True if segment `ab` meets the closed rectangle (Liang–Barsky clipping).
+fn segment_meets_rect(a: Vector, b: Vector, rect: &Aabb) -> bool {
+    let d = b - a;
+    let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
+    for (p, dp, lo, hi) in [
+        (a.x, d.x, rect.mins.x, rect.maxs.x),
+        (a.y, d.y, rect.mins.y, rect.maxs.y),
+    ] {
+        if dp == 0.0 {
+            if p < lo || p > hi {
+                return false;
+            }
+        } else {
+            let (ta, tb) = ((lo - p) / dp, (hi - p) / dp);
+            t0 = t0.max(ta.min(tb));
+            t1 = t1.min(ta.max(tb));
+            if t0 > t1 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// Distance from segment `ab` to the closed rectangle.
+fn segment_rect_distance(a: Vector, b: Vector, rect: &Aabb) -> f64 {
+    if segment_meets_rect(a, b, rect) {
+        return 0.0;
+    }
+    // Disjoint convex sets: the distance is attained at a vertex of one of them.
+    let mut d = aabb_point_distance(rect.mins, rect.maxs, a)
+        .min(aabb_point_distance(rect.mins, rect.maxs, b));
+    for c in rect.vertices() {
+        d = d.min(point_segment_distance(c, a, b));
+    }
+    d
+}
+
+/// Twice the signed area of triangle `abc`: > 0 counter-clockwise (the orientation predicate).
+fn orient(a: Vector, b: Vector, c: Vector) -> f64 {
+    (b - a).perp_dot(c - a)
+}
+
+/// True if `c` lies in the non-degenerate triangle `abd` (borders included).
+fn in_triangle(c: Vector, a: Vector, b: Vector, d: Vector) -> bool {
+    if orient(a, b, d) == 0.0 {
+        return false; // degenerate: covered by the segment tests
+    }
+    let (o1, o2, o3) = (orient(a, b, c), orient(b, d, c), orient(d, a, c));
+    (o1 >= 0.0 && o2 >= 0.0 && o3 >= 0.0) || (o1 <= 0.0 && o2 <= 0.0 && o3 <= 0.0)
+}
+
+/// Exact distance from the convex hull of 1–4 points to a rectangle.
+///
+/// Degenerate hulls (coincident or collinear points) need no special case: the hull is the
+/// union of the triangles and segments spanned by the points, so it meets the rectangle iff a
+/// rectangle corner lies in one of those triangles or one of those segments meets it; and when
+/// they are disjoint the distance is attained on a hull edge, which is one of the segments.
+pub(super) fn hull_rect_distance(pts: &[Vector], rect: &Aabb) -> f64 {
+    let n = pts.len();
+    if n == 1 {
+        return aabb_point_distance(rect.mins, rect.maxs, pts[0]);
+    }
+    if n >= 3 {
+        let corners = rect.vertices();
+        for i in 0..n {
+            for j in i + 1..n {
+                for k in j + 1..n {
+                    if corners
+                        .iter()
+                        .any(|&c| in_triangle(c, pts[i], pts[j], pts[k]))
+                    {
+                        return 0.0;
+                    }
+                }
+            }
+        }
+    }
+    let mut d = f64::INFINITY;
+    for i in 0..n {
+        for j in i + 1..n {
+            d = d.min(segment_rect_distance(pts[i], pts[j], rect));
+            if d == 0.0 {
+                return 0.0;
+            }
+        }
+    }
+    d
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::clearance::Obstacles;
+    use crate::clearance::oracles::{arb_grid, map_point};
+    use parry2d_f64::query::PointQuery;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(300))]
+
+        #[test]
+        fn hull_distance_agrees_with_parry_gjk(
+            g in arb_grid(),
+            quad in proptest::collection::vec((-0.1..1.1f64, -0.1..1.1f64), 4),
+        ) {
+            use parry2d_f64::math::Pose;
+            use parry2d_f64::shape::{ConvexPolygon, Cuboid};
+            let pts: Vec<Vector> = quad.iter().map(|&(x, y)| v(map_point(&g, x, y))).collect();
+            let Some(poly) = ConvexPolygon::from_convex_hull(&pts) else { return Ok(()) };
+            let obs = Obstacles::new(&g);
+            let rects: Vec<Aabb> = obs.rects().map(|(lo, hi)| Aabb::new(v(lo), v(hi))).collect();
+            for rect in &rects {
+                let cuboid = Cuboid::new(rect.half_extents());
+                let want = parry2d_f64::query::distance(
+                    &Pose::IDENTITY, &poly, &Pose::from_translation(rect.center()), &cuboid,
+                ).unwrap().distance;
+                let d = hull_rect_distance(&pts, rect);
+                // parry's hull drops points within its collinearity tolerance of an edge, so
+                // its polygon can be smaller than the true hull by up to `dropped`; the
+                // distance differs by at most that (the Hausdorff distance of the hulls).
+                let dropped = pts
+                    .iter()
+                    .map(|&p| poly.distance_to_local_point(p, true))
+                    .fold(0.0, f64::max);
+                let tol = 1e-7 * (1.0 + want);
+                prop_assert!(
+                    d <= want + tol && d >= want - dropped - tol,
+                    "{} vs {} (dropped {})", d, want, dropped
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn nearly_collinear_hull_vertex_counts() {
+        // Found by proptest: (0.501, 0.351) lies 4.6e-5 outside the edge from (0.779, 0.105)
+        // to (−0.044, 0.831), so it is a hull vertex (parry's hull drops it). The nearest
+        // point to the corner (0.5, 0.5) is on its edge to (−0.044, 0.831); the closed form
+        // of that point-segment distance, computed independently, is 0.111418770707919.
+        let p = |x, y| Vector::new(x, y);
+        let quad = [
+            p(0.0, 0.0),
+            p(0.779151980245218, 0.10536054987259542),
+            p(0.5009482286692847, 0.35064607897811145),
+            p(-0.04435119537760423, 0.8312576000090528),
+        ];
+        let rect = Aabb::new(Vector::new(0.5, 0.5), Vector::new(1.0, 1.0));
+        assert!((hull_rect_distance(&quad, &rect) - 0.111418770707919).abs() < 1e-14);
+    }
+
+    #[test]
+    fn degenerate_hulls() {
+        let rect = Aabb::new(Vector::new(0.0, 0.0), Vector::new(1.0, 1.0));
+        let p = |x, y| Vector::new(x, y);
+        // Coincident points.
+        assert_eq!(hull_rect_distance(&[p(2.0, 0.5); 4], &rect), 1.0);
+        // Collinear points, the hull is the segment from (2, 3) to (5, 3) → corner (1, 1).
+        let line = [p(3.0, 3.0), p(2.0, 3.0), p(5.0, 3.0), p(4.0, 3.0)];
+        assert!((hull_rect_distance(&line, &rect) - 5f64.sqrt()).abs() < 1e-15);
+        // A triangle swallowing the rectangle.
+        let tri = [p(-5.0, -5.0), p(10.0, -5.0), p(-5.0, 10.0), p(-5.0, -5.0)];
+        assert_eq!(hull_rect_distance(&tri, &rect), 0.0);
+        // A quad around a corner but not touching it: distance to the corner (1, 1).
+        let quad = [p(2.0, 1.5), p(1.5, 2.0), p(3.0, 3.0), p(3.0, 2.0)];
+        let want = point_segment_distance(p(1.0, 1.0), p(2.0, 1.5), p(1.5, 2.0));
+        assert!((hull_rect_distance(&quad, &rect) - want).abs() < 1e-15);
+    }
+}
