@@ -1,32 +1,9 @@
 //! Arc lengths along the checked curve: adaptive Gauss–Legendre quadrature of |B′(u)|.
 
-use crate::curve::CubicBezier;
+use crate::curve::{CubicBezier, gauss_length};
 
 /// Relative accuracy of the local Gauss–Legendre arc length.
 const ARCLEN_RELATIVE_ACCURACY: f64 = 1e-12;
-
-/// 8-point Gauss–Legendre nodes on [−1, 1] (positive half) and their weights.
-const GL_NODES: [f64; 4] = [
-    0.183_434_642_495_649_8,
-    0.525_532_409_916_329,
-    0.796_666_477_413_626_7,
-    0.960_289_856_497_536_2,
-];
-const GL_WEIGHTS: [f64; 4] = [
-    0.362_683_783_378_362,
-    0.313_706_645_877_887_3,
-    0.222_381_034_453_374_5,
-    0.101_228_536_290_376_26,
-];
-
-fn gauss_legendre(seg: &CubicBezier, a: f64, b: f64) -> f64 {
-    let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
-    let mut sum = 0.0;
-    for (x, w) in GL_NODES.iter().zip(GL_WEIGHTS) {
-        sum += w * (seg.deriv(mid - half * x).norm() + seg.deriv(mid + half * x).norm());
-    }
-    sum * half
-}
 
 /// Arc length of `seg` between parameters `a ≤ b`, to a relative accuracy of about 10⁻¹².
 pub(super) fn arc_length(seg: &CubicBezier, a: f64, b: f64) -> f64 {
@@ -34,12 +11,15 @@ pub(super) fn arc_length(seg: &CubicBezier, a: f64, b: f64) -> f64 {
         return 0.0;
     }
     let tol = ARCLEN_RELATIVE_ACCURACY * seg.control_polygon_length();
-    adaptive_arc_length(seg, a, b, gauss_legendre(seg, a, b), tol, 0)
+    adaptive_arc_length(seg, a, b, gauss_length(seg, a, b), tol, 0)
 }
 
+/// `∫_a^b |B′(u)| du` by adaptive bisection: the halves are accepted when their sum agrees with
+/// `whole` (the rule on `[a, b]`) to `tol`, which halves with each level (the classic adaptive
+/// quadrature test).
 fn adaptive_arc_length(seg: &CubicBezier, a: f64, b: f64, whole: f64, tol: f64, depth: u32) -> f64 {
     let m = 0.5 * (a + b);
-    let (left, right) = (gauss_legendre(seg, a, m), gauss_legendre(seg, m, b));
+    let (left, right) = (gauss_length(seg, a, m), gauss_length(seg, m, b));
     // Only a zero of B′ (a kink of |B′|) makes this recurse deeply, and only around it.
     if depth >= 30 || (left + right - whole).abs() <= tol {
         left + right
@@ -54,22 +34,6 @@ mod tests {
     use super::*;
     use nalgebra::Point2;
     use proptest::prelude::*;
-
-    #[test]
-    fn gauss_legendre_is_exact_for_degree_15() {
-        // ∫₀¹ |B′| for a straight uniform line is its length; the rule's weights sum to 2.
-        assert!((GL_WEIGHTS.iter().sum::<f64>() - 1.0).abs() < 1e-15);
-        let moment = |k: i32| {
-            GL_NODES
-                .iter()
-                .zip(GL_WEIGHTS)
-                .map(|(x, w)| w * (x.powi(k) + (-x).powi(k)))
-                .sum::<f64>()
-        };
-        for k in (0..16).step_by(2) {
-            assert!((moment(k) - 2.0 / f64::from(k + 1)).abs() < 1e-14, "x^{k}");
-        }
-    }
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(100))]

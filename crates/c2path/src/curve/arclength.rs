@@ -10,6 +10,7 @@
 //! is exact to the same accuracy rather than to the interpolation error.
 
 use super::bezier::CubicBezier;
+use super::quadrature::gauss_length;
 use super::spline::Spline;
 use crate::error::{Error, Result, finite};
 
@@ -31,31 +32,6 @@ const MAX_DEPTH: u32 = 18;
 /// The relative error estimate under which an interval is never split: a few ulps of its
 /// length, the rounding of the 8-point sum itself.
 const ROUNDING_FLOOR: f64 = 8.0 * f64::EPSILON;
-
-/// 8-point Gauss–Legendre nodes and weights on [−1, 1] (positive half).
-const GL_X: [f64; 4] = [
-    0.183_434_642_495_649_8,
-    0.525_532_409_916_329,
-    0.796_666_477_413_626_7,
-    0.960_289_856_497_536_3,
-];
-const GL_W: [f64; 4] = [
-    0.362_683_783_378_362,
-    0.313_706_645_877_887_3,
-    0.222_381_034_453_374_5,
-    0.101_228_536_290_376_3,
-];
-
-/// `∫_a^b |B′(u)| du` by 8-point Gauss–Legendre quadrature.
-fn gauss_length(seg: &CubicBezier, a: f64, b: f64) -> f64 {
-    let half = 0.5 * (b - a);
-    let mid = 0.5 * (a + b);
-    let mut sum = 0.0;
-    for (x, w) in GL_X.iter().zip(GL_W) {
-        sum += w * (seg.deriv(mid - half * x).norm() + seg.deriv(mid + half * x).norm());
-    }
-    sum * half
-}
 
 /// Appends the adaptive subdivision of `[a, b]` to `out` as `(u_end, length)` pairs.
 fn adapt(

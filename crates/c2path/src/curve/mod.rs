@@ -4,6 +4,7 @@
 mod arclength;
 mod bezier;
 mod metrics;
+mod quadrature;
 mod spline;
 
 pub use arclength::{
@@ -12,6 +13,7 @@ pub use arclength::{
 pub use bezier::CubicBezier;
 pub(crate) use metrics::check_samples;
 pub use metrics::{CurveMetrics, curve_metrics};
+pub(crate) use quadrature::gauss_length;
 pub use spline::{
     DEFAULT_CURVATURE_ACCURACY, DUPLICATE_TOLERANCE, MAX_ANCHORS, MAX_COORDINATE, Spline,
     heading_vector,
