@@ -557,22 +557,19 @@ mod tests {
     }
 
     #[test]
-    fn maze_build_is_small_and_fast() {
+    fn maze_build_is_small() {
+        // The bundled maze merges into fewer than a tenth as many rectangles as blocked pixels.
         let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/maze.png");
         let g =
             crate::load_image(path, 0.05, Point2::origin(), crate::Thresholds::default()).unwrap();
-        let t = std::time::Instant::now();
         let obs = Obstacles::new(&g);
-        let elapsed = t.elapsed();
         let blocked = g.cells().len() - g.free_count();
-        eprintln!(
-            "{}×{} map: {} blocked pixels → {} rectangles in {:?}",
+        assert!(
+            obs.rect_count() * 10 < blocked,
+            "{}×{} map: {blocked} blocked pixels → {} rectangles",
             g.width(),
             g.height(),
-            blocked,
-            obs.rect_count(),
-            elapsed
+            obs.rect_count()
         );
-        assert!(obs.rect_count() * 10 < blocked);
     }
 }
