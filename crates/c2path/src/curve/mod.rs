@@ -4,6 +4,7 @@
 mod arclength;
 mod bezier;
 mod metrics;
+mod quadrature;
 mod sample;
 mod spline;
 
@@ -12,6 +13,7 @@ pub use arclength::{
 };
 pub use bezier::CubicBezier;
 pub use metrics::{CurveMetrics, curve_metrics};
+pub(crate) use quadrature::gauss_length;
 pub(crate) use sample::check_samples;
 #[cfg(test)]
 pub(crate) use sample::samples_from;
