@@ -188,7 +188,152 @@ impl BucketQueue {
 
 #[cfg(test)]
 mod tests {
+    use std::cmp::Reverse;
+    use std::collections::BinaryHeap;
+
+    use proptest::prelude::*;
+
     use super::*;
+
+    /// How far above the last popped f [`BucketQueue`] promises to take pushes, in cells: a
+    /// move's cost plus the change of the consistent heuristic, each at most √2.
+    const WINDOW: f64 = 2.0 * std::f64::consts::SQRT_2;
+
+    /// The f that a clear starts from: 0 or an f of A\*'s lattice, up to about 10⁶ cells.
+    fn start_f(x: u32, y: u32) -> f64 {
+        if x.is_multiple_of(4) {
+            0.0
+        } else {
+            f64::from(x % 1_000_000) + f64::from(y % 100) * std::f64::consts::SQRT_2
+        }
+    }
+
+    /// An f in the window `[last, last + 2√2]`, by `kind`: the last popped f itself, an f
+    /// still open (an exact tie), one of A\*'s steps, a bucket boundary, the float just below
+    /// one, the top of the window, or anywhere in it.
+    fn pick_f(kind: u8, x: u32, last: f64, open: &BinaryHeap<(Reverse<u64>, u32)>) -> f64 {
+        let boundary = (last * BUCKETS_PER_CELL).ceil() / BUCKETS_PER_CELL;
+        let steps = f64::from(x % 182) / BUCKETS_PER_CELL;
+        let f = match kind {
+            0 => last,
+            1 => open
+                .iter()
+                .nth(x as usize % open.len().max(1))
+                .map_or(last, |&(Reverse(bits), _)| f64::from_bits(bits)),
+            2 => {
+                let s = std::f64::consts::SQRT_2;
+                last + [0.0, 1.0, s, 2.0, 1.0 + s, 2.0 * s][x as usize % 6]
+            }
+            3 => boundary + steps,
+            4 => (boundary + steps).next_down(),
+            5 => last + WINDOW,
+            _ => last + WINDOW * f64::from(x) / f64::from(u32::MAX),
+        };
+        f.clamp(last, last + WINDOW)
+    }
+
+    /// Drives a [`BucketQueue`] and a `BinaryHeap` model through the same operations within
+    /// the queue's contract: `(op, x, y)` pushes for `op < 127`, pops for `op < 253`, clears
+    /// otherwise. The model's key (lower f, later push) is the documented order: f exactly,
+    /// then last in first out. Node ids are the push numbers, so every pop checks both.
+    fn drive(f0: f64, ops: &[(u8, u32, u32)]) -> std::result::Result<(), TestCaseError> {
+        let mut queue = BucketQueue::new();
+        let mut model: BinaryHeap<(Reverse<u64>, u32)> = BinaryHeap::new();
+        let (mut last, mut pushes, mut peak) = (f0, 0u32, 0usize);
+        queue.clear(f0);
+        for &(op, x, y) in ops {
+            if op < 127 {
+                let f = pick_f(op % 8, x, last, &model);
+                queue.push(f, pushes);
+                model.push((Reverse(f.to_bits()), pushes));
+                pushes += 1;
+            } else if op < 253 {
+                let want = model.pop();
+                prop_assert_eq!(queue.pop(), want.map(|(_, node)| node));
+                if let Some((Reverse(bits), _)) = want {
+                    last = f64::from_bits(bits);
+                }
+            } else {
+                last = start_f(x, y);
+                queue.clear(last);
+                model.clear();
+                peak = 0;
+            }
+            peak = peak.max(model.len());
+            prop_assert_eq!(queue.len, model.len());
+            // Freed entries are reused: the pool is exactly as large as the largest open list
+            // since the last clear.
+            prop_assert_eq!(queue.pool.len(), peak);
+        }
+        let rest: Vec<u32> = std::iter::from_fn(|| queue.pop()).collect();
+        let want: Vec<u32> = model.into_sorted_vec().iter().rev().map(|e| e.1).collect();
+        prop_assert_eq!(rest, want);
+        Ok(())
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(512))]
+        #[test]
+        fn bucket_queue_pops_like_a_heap_model(
+            f0 in (any::<u32>(), any::<u32>()).prop_map(|(x, y)| start_f(x, y)),
+            ops in proptest::collection::vec(any::<(u8, u32, u32)>(), 0..1500),
+        ) {
+            drive(f0, &ops)?;
+        }
+    }
+
+    #[test]
+    fn bucket_queue_orders_ties_and_near_values_across_the_wrap() {
+        // Bucket 511 is the ring's last slot and bucket 512 (f = 8) its first again.
+        let mut q = BucketQueue::new();
+        q.clear(7.0);
+        let edge = 8.0 - 1.0 / BUCKETS_PER_CELL;
+        let pushes = [8.0, edge, 8.001, 8.0, edge.next_down(), edge, 8.0];
+        for (node, f) in pushes.into_iter().enumerate() {
+            q.push(f, node as u32);
+        }
+        assert_eq!(
+            (
+                BucketQueue::bucket(edge) % BUCKETS,
+                BucketQueue::bucket(8.0) % BUCKETS
+            ),
+            (255, 0)
+        );
+        let order: Vec<u32> = std::iter::from_fn(|| q.pop()).collect();
+        assert_eq!(order, [4, 5, 1, 6, 3, 0, 2]);
+        assert!(q.ring.iter().all(Vec::is_empty));
+        // The seven freed entries serve seven more pushes.
+        for node in 0..7 {
+            q.push(8.001 + f64::from(node) / 8.0, node);
+        }
+        assert_eq!(q.pool.len(), 7);
+        assert_eq!(std::iter::from_fn(|| q.pop()).count(), 7);
+        q.clear(0.0);
+        assert_eq!((q.pool.len(), q.pop()), (0, None));
+    }
+
+    #[test]
+    fn bucket_queue_slides_around_the_ring_on_four_entries() {
+        // A sliding open list as on open ground: pop the lowest, push one 2.8 cells above it.
+        let f0 = 1000.0 - 0.3;
+        let f = |i: u32| f0 + f64::from(i) * 0.7;
+        let mut q = BucketQueue::new();
+        q.clear(f0);
+        for node in 0..4 {
+            q.push(f(node), node);
+        }
+        for node in 4..400 {
+            assert_eq!(q.pop(), Some(node - 4));
+            q.push(f(node), node);
+        }
+        let rest: Vec<u32> = std::iter::from_fn(|| q.pop()).collect();
+        assert_eq!(rest, [396, 397, 398, 399]);
+        // f rose by 279.3 cells: the ring of 4 cells went round 69 whole times, on the same
+        // 4 pool entries.
+        let turns = (q.low - BucketQueue::bucket(f0)) / BUCKETS;
+        assert_eq!((turns, q.pool.len()), (69, 4));
+        assert_eq!(q.pop(), None);
+    }
 
     proptest::proptest! {
         #[test]
