@@ -311,3 +311,75 @@ impl BitLines {
         (!blocked).then_some(p)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The jump point [`BitLines::scan`] should find, by walking one position at a time.
+    fn walk(
+        free: &[Vec<bool>],
+        line: usize,
+        pos: usize,
+        forward: bool,
+        goal: Option<usize>,
+    ) -> Option<usize> {
+        let ahead = |p: usize| if forward { p + 1 } else { p - 1 };
+        let behind = |p: usize| if forward { p - 1 } else { p + 1 };
+        let mut p = ahead(pos);
+        loop {
+            if !free[line][p] {
+                return None;
+            }
+            let forced = |l: usize| free[l][p] && !free[l][behind(p)];
+            if goal == Some(p) || forced(line - 1) || forced(line + 1) {
+                return Some(p);
+            }
+            p = ahead(p);
+        }
+    }
+
+    /// Bit scans across word boundaries agree with the plain walk: random lines of 3 to 200
+    /// positions with an infeasible border, from every feasible position, both ways, with
+    /// and without a goal on the line.
+    #[test]
+    fn scan_finds_the_jump_points_of_a_plain_walk() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        for _ in 0..300 {
+            let (lines, len) = (5, 3 + (next() % 198) as usize);
+            // One position in 2^k blocked, k = 1..=8: from short runs to runs past a word.
+            let sparse = 1 + next() % 8;
+            let free: Vec<Vec<bool>> = (0..lines)
+                .map(|l| {
+                    (0..len)
+                        .map(|p| {
+                            let inside = l > 0 && l < lines - 1 && p > 0 && p < len - 1;
+                            inside && next() % (1 << sparse) != 0
+                        })
+                        .collect()
+                })
+                .collect();
+            let bits = BitLines::new(lines, len, |l, p| free[l][p]);
+            for line in 1..lines - 1 {
+                let goal = (next() % len as u64) as usize;
+                for pos in (1..len - 1).filter(|&p| free[line][p]) {
+                    for forward in [true, false] {
+                        for goal in [None, Some(goal)] {
+                            assert_eq!(
+                                bits.scan(line, pos, forward, goal),
+                                walk(&free, line, pos, forward, goal),
+                                "{free:?}: line {line}, pos {pos}, forward {forward}, goal {goal:?}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
