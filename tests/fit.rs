@@ -255,8 +255,8 @@ fn long_fits_equal_a_plain_thomas_solve() {
     // Long fits (beyond the 15 anchors of the dense oracle) with anchors whose spacing swings
     // over twelve orders of magnitude, and 180° turn-backs (r_v = 0); the lengths straddle
     // the solver's blocks of 512 unknowns and their 64-unknown lookahead.
-    let mut bits = c2path_suite::xorshift(0x9e37_79b9_7f4a_7c15);
-    let mut rand = move || (bits() >> 11) as f64 / (1u64 << 53) as f64;
+    let mut rng = fastrand::Rng::with_seed(0x9e37_79b9_7f4a_7c15);
+    let mut rand = move || rng.f64();
     for n in [
         100, 511, 512, 513, 514, 576, 577, 578, 1023, 1024, 1025, 3000, 5000,
     ] {

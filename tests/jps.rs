@@ -77,7 +77,8 @@ proptest! {
 /// block scans cross word boundaries in both directions.
 #[test]
 fn wide_grids_cross_word_boundaries() {
-    let mut rand = c2path_suite::xorshift(0x2545_f491_4f6c_dd1d);
+    let mut rng = fastrand::Rng::with_seed(0x2545_f491_4f6c_dd1d);
+    let mut rand = move || rng.u64(..);
     for round in 0..40 {
         let (w, h) = (60 + (rand() % 150) as usize, 60 + (rand() % 150) as usize);
         let density = [0.0, 0.02, 0.1, 0.3][round % 4];

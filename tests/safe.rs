@@ -7,8 +7,11 @@
 //! margin δ = r/4 (the guarantee's precondition: a pose at exactly distance r whose heading
 //! points at the wall admits no collision-free C¹ curve at all), with random headings.
 //!
-//! `C2PATH_SAFE_QUERIES` sets the queries per map (default 60, to keep `cargo test` quick; the
-//! closing note of issue 3 quotes a release run with 300).
+//! With the default 60 queries per map the figures (lattice paths, passages without slack,
+//! certified plans, collisions of the other methods, the median curvature ratio) are asserted
+//! exactly against the table in `docs/reliability.md` ("The safe method on random queries"):
+//! the queries are seeded, so a change of any method shows here. `C2PATH_SAFE_QUERIES` sets
+//! another count (then only the guarantee is asserted).
 
 use c2path::nalgebra::Point2;
 use c2path::{
@@ -16,19 +19,6 @@ use c2path::{
     load_movingai_map, load_ros_map,
 };
 use c2path_suite::{asset, data};
-
-/// A small deterministic generator (SplitMix64), so the queries are the same on every run.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
 
 #[derive(Default, Debug)]
 struct Tally {
@@ -39,6 +29,7 @@ struct Tally {
     safe_certified: usize,
     collide: [usize; 3],
     ratios: Vec<f64>,
+    median_ratio: f64,
     failures: Vec<String>,
     failures_no_slack: Vec<String>,
 }
@@ -46,14 +37,13 @@ struct Tally {
 /// Polyline slack (m) below which a passage counts as exactly as wide as the robot.
 const SLACK: f64 = 1e-3;
 
-fn random_pose(rng: &mut Rng, planner: &Planner, r: f64) -> Pose {
+fn random_pose(rng: &mut fastrand::Rng, planner: &Planner, r: f64) -> Pose {
     let g = planner.grid();
     let size = g.size();
     loop {
-        let p =
-            g.origin() + c2path::nalgebra::Vector2::new(rng.next() * size.x, rng.next() * size.y);
+        let p = g.origin() + c2path::nalgebra::Vector2::new(rng.f64() * size.x, rng.f64() * size.y);
         if planner.obstacles().distance(p) >= 1.25 * r {
-            return Pose::new(p.x, p.y, (rng.next() * 2.0 - 1.0) * std::f64::consts::PI);
+            return Pose::new(p.x, p.y, (rng.f64() * 2.0 - 1.0) * std::f64::consts::PI);
         }
     }
 }
@@ -62,7 +52,7 @@ fn run(name: &str, grid: OccupancyGrid, queries: usize, seed: u64) -> Tally {
     let planner = Planner::new(grid);
     let opts = PlanOptions::default();
     let r = opts.robot_radius();
-    let mut rng = Rng(seed);
+    let mut rng = fastrand::Rng::with_seed(seed);
     let mut t = Tally::default();
     while t.queries < queries {
         let (start, goal) = (
@@ -129,11 +119,12 @@ fn run(name: &str, grid: OccupancyGrid, queries: usize, seed: u64) -> Tally {
         }
     }
     t.ratios.sort_by(f64::total_cmp);
-    let median = t
+    t.median_ratio = t
         .ratios
         .get(t.ratios.len() / 2)
         .copied()
         .unwrap_or(f64::NAN);
+    let median = t.median_ratio;
     eprintln!(
         "{name}: {} queries, {} with a lattice path ({} only without margin, {} through a passage with no slack); safe certified {} ({} of the no-slack ones not); collisions raw {} regression {} reproduce {}; median max|κ| safe/reproduce {median:.3}",
         t.queries,
@@ -159,13 +150,46 @@ fn queries() -> usize {
         .unwrap_or(60)
 }
 
-/// Every query with a lattice path whose polyline has slack is certified.
-fn assert_all_certified(t: &Tally) {
+/// The figures of one map at the default 60 queries, as `docs/reliability.md` states them:
+/// lattice paths, only without margin, no slack, safe certified, collisions of raw /
+/// regression / reproduce, and the median of max |κ| safe / reproduce (3 decimals).
+struct Documented {
+    lattice_paths: usize,
+    plain_only: usize,
+    no_slack: usize,
+    certified: usize,
+    collide: [usize; 3],
+    median_ratio: f64,
+}
+
+/// Every query with a lattice path whose polyline has slack is certified; at the default
+/// query count, every figure is the documented one.
+fn assert_all_certified(t: &Tally, want: Documented) {
     assert!(t.lattice_paths > 0);
     assert!(t.failures.is_empty(), "{:#?}", t.failures);
+    if queries() != 60 {
+        return;
+    }
+    let got = (
+        t.lattice_paths,
+        t.plain_only,
+        t.no_slack,
+        t.safe_certified,
+        t.collide,
+        (t.median_ratio * 1e3).round() / 1e3,
+    );
+    let want = (
+        want.lattice_paths,
+        want.plain_only,
+        want.no_slack,
+        want.certified,
+        want.collide,
+        want.median_ratio,
+    );
     assert_eq!(
-        t.safe_certified + t.failures_no_slack.len(),
-        t.lattice_paths
+        got, want,
+        "(lattice paths, plain only, no slack, certified, collisions raw/regression/reproduce, \
+         median max|κ| safe/reproduce) differ from docs/reliability.md"
     );
 }
 
@@ -178,18 +202,38 @@ fn maze() {
         Thresholds::default(),
     )
     .unwrap();
-    assert_all_certified(&run("maze", g, queries(), 1));
+    assert_all_certified(
+        &run("maze", g, queries(), 1),
+        Documented {
+            lattice_paths: 60,
+            plain_only: 0,
+            no_slack: 0,
+            certified: 60,
+            collide: [48, 42, 46],
+            median_ratio: 1.008,
+        },
+    );
 }
 
 #[test]
 fn turtlebot3_world() {
     let g = load_ros_map(asset("ros/turtlebot3_world.yaml")).unwrap();
-    assert_all_certified(&run("turtlebot3_world", g, queries(), 2));
+    assert_all_certified(
+        &run("turtlebot3_world", g, queries(), 2),
+        Documented {
+            lattice_paths: 60,
+            plain_only: 0,
+            no_slack: 0,
+            certified: 60,
+            collide: [6, 31, 10],
+            median_ratio: 1.0,
+        },
+    );
 }
 
 /// A MovingAI map at `res` metres per cell (the Ø 0.4 m robot needs passages of at least
 /// 0.4 m: maze512-4-0's corridors are 4 cells, 64room's doors 1 cell wide).
-fn movingai(name: &str, res: f64, seed: u64) {
+fn movingai(name: &str, res: f64, seed: u64, want: Documented) {
     let g = load_movingai_map(data(&format!("movingai/{name}"))).unwrap();
     let g = OccupancyGrid::new(
         g.width(),
@@ -199,25 +243,73 @@ fn movingai(name: &str, res: f64, seed: u64) {
         g.cells().to_vec(),
     )
     .unwrap();
-    assert_all_certified(&run(name, g, queries(), seed));
+    assert_all_certified(&run(name, g, queries(), seed), want);
 }
 
 #[test]
 fn arena() {
-    movingai("arena.map", 0.2, 3);
+    movingai(
+        "arena.map",
+        0.2,
+        3,
+        Documented {
+            lattice_paths: 60,
+            plain_only: 0,
+            no_slack: 0,
+            certified: 60,
+            collide: [32, 22, 25],
+            median_ratio: 1.0,
+        },
+    );
 }
 
 #[test]
 fn lak304d() {
-    movingai("lak304d.map", 0.2, 4);
+    movingai(
+        "lak304d.map",
+        0.2,
+        4,
+        Documented {
+            lattice_paths: 60,
+            plain_only: 13,
+            no_slack: 2,
+            certified: 58,
+            collide: [57, 54, 57],
+            median_ratio: 1.0,
+        },
+    );
 }
 
 #[test]
 fn maze512() {
-    movingai("maze512-4-0.map", 0.2, 5);
+    movingai(
+        "maze512-4-0.map",
+        0.2,
+        5,
+        Documented {
+            lattice_paths: 47,
+            plain_only: 0,
+            no_slack: 0,
+            certified: 47,
+            collide: [47, 46, 47],
+            median_ratio: 0.928,
+        },
+    );
 }
 
 #[test]
 fn room64() {
-    movingai("64room_000.map", 0.5, 6);
+    movingai(
+        "64room_000.map",
+        0.5,
+        6,
+        Documented {
+            lattice_paths: 60,
+            plain_only: 59,
+            no_slack: 0,
+            certified: 60,
+            collide: [59, 59, 57],
+            median_ratio: 1.0,
+        },
+    );
 }

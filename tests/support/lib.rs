@@ -62,14 +62,3 @@ pub fn assert_optimal(map: &str, s: &Scenario, cost: f64) {
         "{map} {s:?}: got {cost}"
     );
 }
-
-/// A xorshift64 generator (Marsaglia's 13, 7, 17) from `seed` (non-zero): a fixed, seeded
-/// stream for tests that need many random inputs without proptest's shrinking.
-pub fn xorshift(mut seed: u64) -> impl FnMut() -> u64 {
-    move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        seed
-    }
-}

@@ -2,24 +2,15 @@
 //! maze (docs/paper/README.md reads them) are asserted here, so a change that breaks one
 //! shows up as a failing test rather than a stale document.
 
-use std::path::PathBuf;
-use std::process::Command;
-
 use serde_json::Value;
 
-fn out_dir() -> PathBuf {
-    let d = std::env::temp_dir().join(format!("c2path-paper-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+mod common;
+use common::{c2path, scratch_dir};
 
 #[test]
 fn paper_table_orderings() {
-    let dir = out_dir();
-    let out = Command::new(env!("CARGO_BIN_EXE_c2path"))
-        .args(["paper", "--out", dir.to_str().unwrap(), "--json", "-"])
-        .output()
-        .unwrap();
+    let dir = scratch_dir().join("paper");
+    let out = c2path(&["paper", "--out", dir.to_str().unwrap(), "--json", "-"]);
     assert!(
         out.status.success(),
         "{}",

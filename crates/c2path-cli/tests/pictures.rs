@@ -1,31 +1,9 @@
 //! `plan --png`, `--compare`, the speed profile in the JSON, and ROS maps on the command line.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
-
 use serde_json::Value;
 
-fn c2path(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_c2path"))
-        .args(args)
-        .output()
-        .expect("run c2path")
-}
-
-fn scratch(name: &str) -> String {
-    std::env::temp_dir()
-        .join(format!("c2path-pictures-{}-{name}", std::process::id()))
-        .display()
-        .to_string()
-}
-
-fn repo(path: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(path)
-        .display()
-        .to_string()
-}
+mod common;
+use common::{c2path, repo, scratch_path as scratch};
 
 #[test]
 fn plan_json_has_the_speed_profile() {

@@ -222,3 +222,66 @@ pub(crate) fn count(cells: u128) -> String {
         format!("{:.2e}", cells as f64)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every variant has its own kind, in kebab case; the no-path kinds are the CLI's exit 3.
+    #[test]
+    fn kinds_are_distinct_kebab_case_names() {
+        let end = End::Goal;
+        let all = [
+            Error::NonFinite {
+                name: "x",
+                value: f64::NAN,
+            },
+            Error::OutOfRange {
+                name: "x",
+                value: 1.0,
+                expected: "",
+            },
+            Error::OutsideMap {
+                end,
+                x: 0.0,
+                y: 0.0,
+            },
+            Error::Blocked {
+                end,
+                x: 0.0,
+                y: 0.0,
+            },
+            Error::InCollision {
+                end,
+                x: 0.0,
+                y: 0.0,
+                distance: 0.0,
+                radius: 1.0,
+            },
+            Error::NoPath { expanded: 0 },
+            Error::StartEqualsGoal,
+            Error::MapTooLarge { cells: 0, limit: 0 },
+            Error::EmptyMap { reason: "" },
+            Error::BadMap {
+                reason: String::new(),
+            },
+            Error::UnknownMethod(String::new(), ""),
+            Error::BadAnchors {
+                reason: String::new(),
+            },
+        ];
+        let kinds: std::collections::HashSet<_> = all.iter().map(Error::kind).collect();
+        assert_eq!(kinds.len(), all.len());
+        for k in &kinds {
+            assert!(k.chars().all(|c| c.is_ascii_lowercase() || c == '-'), "{k}");
+        }
+        let no_path: Vec<_> = all
+            .iter()
+            .filter(|e| e.is_no_path())
+            .map(Error::kind)
+            .collect();
+        assert_eq!(no_path, ["blocked", "in-collision", "no-path"]);
+        let with_end = all.iter().filter(|e| e.end() == Some(End::Goal)).count();
+        assert_eq!(with_end, 3);
+    }
+}

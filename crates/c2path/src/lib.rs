@@ -4,11 +4,18 @@
 //! *"C² Piecewise Cubic Bezier Curve Based Smoothing Path for Mobile Robot"*
 //! (Luan & Thinh, 2021).
 //!
-//! The pipeline, one module per stage:
-//! grid / maps → search (A\* with the robot-sized window) → bezier (one cubic) →
-//! spline (the C² PCBC fit, eq. 6–14) → arclength (the u ↔ s table, eq. 15–16) →
-//! resample (equidistant anchors, eq. 17–20; regression-search baseline) → clearance
-//! (parry) → plan.
+//! The pipeline, one folder or file per stage (each item below is re-exported at the crate
+//! root):
+//!
+//! | stage | module | what |
+//! |---|---|---|
+//! | 1 | `map/` | the occupancy grid; PNG/PGM, MovingAI and ROS map_server loaders |
+//! | 2 | `search/` | the paper's A\* over the robot-sized window lattice (and JPS) |
+//! | 3–5 | `curve/` | one cubic Bezier, the C² PCBC fit (eq. 6–14), the u ↔ s table (eq. 15–16), samples and smoothness metrics |
+//! | 6 | `resample.rs` | equidistant anchors (eq. 17–20), the regression-search baseline |
+//! | 7 | `clearance/` | exact distances to the obstacles (parry BVH) and the certified curve check |
+//! | 8 | `profile.rs` | the time-optimal speed profile and wheel speeds (eq. 1) |
+//! | 9 | `plan/` | options, the planner, the safe method, and the plan (the one schema of every skin) |
 //!
 //! ```
 //! use c2path::nalgebra::Point2;

@@ -1,4 +1,6 @@
 //! Helpers shared by the CLI's integration tests.
+// Each test binary includes this module and uses some of the helpers.
+#![allow(dead_code)]
 
 use std::path::PathBuf;
 use std::process::{Command, Output};
@@ -20,13 +22,23 @@ pub fn repo(path: &str) -> String {
         .to_string()
 }
 
-/// A scratch file unique to this test process.
-pub fn scratch(name: &str, bytes: &[u8]) -> String {
+/// The scratch folder of this test process (created if missing).
+pub fn scratch_dir() -> PathBuf {
     let dir = std::env::temp_dir().join(format!("c2path-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
+    dir
+}
+
+/// A path in the scratch folder, for a file the command writes.
+pub fn scratch_path(name: &str) -> String {
+    scratch_dir().join(name).display().to_string()
+}
+
+/// A scratch file unique to this test process, with `bytes` in it.
+pub fn scratch(name: &str, bytes: &[u8]) -> String {
+    let p = scratch_path(name);
     std::fs::write(&p, bytes).unwrap();
-    p.display().to_string()
+    p
 }
 
 /// A P5 PGM: `rows` of '.' (free, 255) and '#' (wall, 0), row 0 on top.

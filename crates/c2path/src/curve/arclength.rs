@@ -172,11 +172,6 @@ impl ArcLengthTable {
         self.s.last().copied().unwrap_or(0.0)
     }
 
-    /// The accuracy the table was built with.
-    pub fn accuracy(&self) -> f64 {
-        self.accuracy
-    }
-
     /// Number of `(u, s)` entries.
     pub fn entries(&self) -> usize {
         self.u.len()

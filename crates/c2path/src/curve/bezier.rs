@@ -114,11 +114,6 @@ impl CubicBezier {
         let p = &self.points;
         (p[1] - p[0]).norm() + (p[2] - p[1]).norm() + (p[3] - p[2]).norm()
     }
-
-    /// Distance between the end points, a lower bound on the arc length.
-    pub fn chord_length(&self) -> f64 {
-        (self.points[3] - self.points[0]).norm()
-    }
 }
 
 #[cfg(test)]

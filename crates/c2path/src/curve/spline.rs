@@ -478,4 +478,29 @@ mod tests {
         assert!(k >= dense * (1.0 - 1e-3), "{k} vs {dense}");
         assert!(k <= dense * (1.0 + 1e-6), "{k} vs {dense}");
     }
+
+    /// A spline read from JSON goes through `from_segments`: `[]` (which deserialised into a
+    /// spline whose `start()` panicked), segments that do not join, and far-away control
+    /// points are errors.
+    #[cfg(feature = "serde")]
+    #[test]
+    fn deserialising_goes_through_from_segments() {
+        let s = Spline::fit(&pts(&[(0.0, 0.0), (1.0, 0.5), (2.0, 0.0)]), 0.0, 0.0).unwrap();
+        let json = serde_json::to_string(&s).unwrap();
+        assert!(json.starts_with("[[[0.0,0.0],"), "{json}");
+        assert_eq!(serde_json::from_str::<Spline>(&json).unwrap(), s);
+        for (bad, why) in [
+            ("[]", "at least one segment"),
+            (
+                "[[[0,0],[1,0],[2,0],[3,0]],[[4,0],[5,0],[6,0],[7,0]]]",
+                "does not start where",
+            ),
+            ("[[[0,0],[1,0],[2,0],[3e13,0]]]", "1e12 m"),
+            ("[[[0,0],[1,0],[2,0]]]", "invalid length"),
+            (r#"{"segments":[]}"#, "invalid type"),
+        ] {
+            let e = serde_json::from_str::<Spline>(bad).unwrap_err().to_string();
+            assert!(e.contains(why), "{bad}: {e}");
+        }
+    }
 }

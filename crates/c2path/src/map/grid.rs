@@ -450,4 +450,43 @@ mod tests {
         assert_eq!(g.get(2, 1), Some(Occupancy::Occupied));
         assert_eq!(g.free_count(), 4);
     }
+
+    /// A grid read from JSON is checked like one built by `new`: the hostile documents that
+    /// deserialised into a broken grid (and panicked later, in the obstacle merge) are errors.
+    #[cfg(feature = "serde")]
+    #[test]
+    fn deserialising_goes_through_new() {
+        let g = OccupancyGrid::filled(3, 2, 0.1, Point2::new(1.0, 2.0), Occupancy::Free).unwrap();
+        let json = serde_json::to_string(&g).unwrap();
+        assert_eq!(serde_json::from_str::<OccupancyGrid>(&json).unwrap(), g);
+        let cells = r#""cells":["free","free","free","free","free","free"]"#;
+        for (bad, why) in [
+            (
+                json.replace(cells, r#""cells":["free"]"#),
+                "cells given for a 3×2 grid",
+            ),
+            (json.replace(r#""width":3"#, r#""width":0"#), "map is empty"),
+            (
+                json.replace(r#""resolution":0.1"#, r#""resolution":-1.0"#),
+                "resolution",
+            ),
+            (
+                json.replace(r#""origin":[1.0,2.0]"#, r#""origin":[1e300,2.0]"#),
+                "1e9 m",
+            ),
+            (
+                json.replace(r#""width":3"#, r#""width":100000000"#),
+                "map too large",
+            ),
+            (
+                json.replace(r#""height":2"#, r#""height":2,"extra":1"#),
+                "unknown field",
+            ),
+        ] {
+            let e = serde_json::from_str::<OccupancyGrid>(&bad)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(why), "{bad}: {e}");
+        }
+    }
 }

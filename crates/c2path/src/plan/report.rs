@@ -96,3 +96,143 @@ pub struct PlanReport<'a> {
     /// Wall-clock time of planning (ms), measured by the caller.
     pub time_ms: f64,
 }
+
+#[cfg(all(test, feature = "serde"))]
+mod tests {
+    use super::*;
+    use crate::map::{Occupancy, OccupancyGrid};
+    use crate::plan::{PlanOptions, Planner};
+    use serde_json::{Value, json};
+
+    fn plan(method: Method) -> Plan {
+        let grid = OccupancyGrid::filled(40, 30, 0.05, Point2::origin(), Occupancy::Free).unwrap();
+        Planner::new(grid)
+            .plan(
+                Pose::new(0.4, 0.4, 0.0),
+                Pose::new(1.6, 1.1, 1.0),
+                &PlanOptions::default().with_method(method),
+            )
+            .unwrap()
+    }
+
+    /// The keys of `v`, recursively (an array stands for its first element).
+    fn keys(v: &Value, path: &str, out: &mut Vec<String>) {
+        match v {
+            Value::Object(m) => {
+                for (k, x) in m {
+                    let p = format!("{path}/{k}");
+                    out.push(p.clone());
+                    keys(x, &p, out);
+                }
+            }
+            Value::Array(a) => {
+                if let Some(x) = a.first() {
+                    keys(x, &format!("{path}[]"), out);
+                }
+            }
+            _ => {}
+        }
+    }
+
+    /// The report is the CLI's documented JSON, key for key, and the plan reads back from it.
+    #[test]
+    fn the_report_is_the_documented_schema_and_round_trips() {
+        let p = plan(Method::Safe);
+        let v = serde_json::to_value(PlanReport {
+            map: "room",
+            plan: &p,
+            time_ms: 1.5,
+        })
+        .unwrap();
+        let mut got = Vec::new();
+        keys(&v, "", &mut got);
+        let top: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
+        let mut want = vec![
+            "map",
+            "method",
+            "robot_radius",
+            "spacing",
+            "start",
+            "goal",
+            "search",
+            "waypoints",
+            "anchors",
+            "segments",
+            "length",
+            "max_abs_curvature",
+            "samples",
+            "clearance",
+            "safe",
+            "profile",
+            "time_ms",
+        ];
+        want.sort_unstable(); // a serde_json map is sorted
+        assert_eq!(top, want);
+        for nested in [
+            "/search/cell_size",
+            "/search/window",
+            "/search/expanded",
+            "/search/lattice_length",
+            "/clearance/robot_radius",
+            "/clearance/min_distance",
+            "/clearance/collision_free",
+            "/clearance/certified",
+            "/clearance/violations",
+            "/safe/margin",
+            "/safe/pushed",
+            "/profile/travel_time",
+            "/profile/options/max_wheel_speed",
+            "/profile/omega_right",
+        ] {
+            assert!(got.iter().any(|k| k == nested), "{nested} missing: {got:?}");
+        }
+        assert_eq!(v["start"], json!([0.4, 0.4, 0.0]));
+        assert_eq!(v["method"], json!("safe"));
+        let s = &p.samples[3];
+        assert_eq!(
+            v["samples"][3],
+            json!([s.s, s.x, s.y, s.heading, s.curvature])
+        );
+        assert_eq!(v["segments"][0][0], json!([0.4, 0.4]));
+        assert_eq!(v["time_ms"], json!(1.5));
+        // The plan's part reads back into an equal plan (through a Value: no float text).
+        let back: Plan = serde_json::from_value(v.clone()).unwrap();
+        assert_eq!(back, p);
+        assert_eq!(
+            serde_json::to_value(plan(Method::Raw)).unwrap()["safe"],
+            Value::Null
+        );
+    }
+
+    /// Options read from JSON: a missing key is the default, an unknown key or a wrong type
+    /// is an error, and the values are checked when planning.
+    #[test]
+    fn options_deserialise_with_defaults_and_no_unknown_keys() {
+        let o: PlanOptions = serde_json::from_value(json!({})).unwrap();
+        assert_eq!(o, PlanOptions::default());
+        let o: PlanOptions =
+            serde_json::from_value(json!({"robot_radius": 0.3, "method": "raw"})).unwrap();
+        assert_eq!(
+            o,
+            PlanOptions::default()
+                .with_robot_radius(0.3)
+                .with_method(Method::Raw)
+        );
+        assert_eq!(o.cell_size(), 0.3);
+        for bad in [
+            json!({"robotRadius": 0.3}),
+            json!({"robot_radius": "big"}),
+            json!({"method": "spline"}),
+        ] {
+            assert!(
+                serde_json::from_value::<PlanOptions>(bad.clone()).is_err(),
+                "{bad}"
+            );
+        }
+        let o: PlanOptions = serde_json::from_value(json!({"robot_radius": -1.0})).unwrap();
+        assert!(o.validate().is_err());
+        let d = serde_json::to_value(PlanOptions::default()).unwrap();
+        assert_eq!(d["robot_radius"], json!(0.2));
+        assert_eq!(d["cell_size"], Value::Null);
+    }
+}

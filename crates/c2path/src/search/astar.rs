@@ -446,17 +446,12 @@ mod tests {
     /// with the move rules applied directly to the feasibility grid.
     #[test]
     fn pruned_moves_cannot_improve() {
-        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut rng = fastrand::Rng::with_seed(0x2545_f491_4f6c_dd1d);
         for _ in 0..3000 {
             let rows: Vec<String> = (0..5)
                 .map(|_| {
                     (0..5)
-                        .map(|_| {
-                            seed ^= seed << 13;
-                            seed ^= seed >> 7;
-                            seed ^= seed << 17;
-                            if seed.is_multiple_of(4) { '#' } else { '.' }
-                        })
+                        .map(|_| if rng.u32(..4) == 0 { '#' } else { '.' })
                         .collect()
                 })
                 .collect();

@@ -344,13 +344,8 @@ mod tests {
     /// and without a goal on the line.
     #[test]
     fn scan_finds_the_jump_points_of_a_plain_walk() {
-        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            seed
-        };
+        let mut rng = fastrand::Rng::with_seed(0x9e37_79b9_7f4a_7c15);
+        let mut next = move || rng.u64(..);
         for _ in 0..300 {
             let (lines, len) = (5, 3 + (next() % 198) as usize);
             // One position in 2^k blocked, k = 1..=8: from short runs to runs past a word.
