@@ -24,6 +24,9 @@ pub struct ProfileArgs {
     /// Wheel angular speed limit (rad/s).
     #[arg(long, default_value_t = ProfileOptions::default().max_wheel_speed(), allow_hyphen_values = true)]
     pub max_wheel_speed: f64,
+    /// Angular acceleration limit of a turn in place (rad/s²).
+    #[arg(long, default_value_t = ProfileOptions::default().max_angular_accel(), allow_hyphen_values = true)]
+    pub max_angular_accel: f64,
 }
 
 impl ProfileArgs {
@@ -36,5 +39,6 @@ impl ProfileArgs {
             .with_max_accel(self.max_accel)
             .with_max_lateral_accel(self.max_lateral_accel)
             .with_max_wheel_speed(self.max_wheel_speed)
+            .with_max_angular_accel(self.max_angular_accel)
     }
 }

@@ -45,6 +45,7 @@ const MAX_PROFILE_SAMPLES: usize = 10_000_000;
 /// | `max_accel` a_max | 0.5 m/s² | tangential, both accelerating and braking |
 /// | `max_lateral_accel` a_lat | 0.3 m/s² | a service robot carrying a load (well below wheel slip at µg ≈ 5 m/s²); it binds on turns of radius 0.04–0.8 m, a 0.5 m turn is taken at ≤ 0.39 m/s |
 /// | `max_wheel_speed` ω_max | 12 rad/s | a 115 rpm gear motor, 0.6 m/s at the rim: above v_max on straight lines, binding on the tightest turns (radius < 4 cm) where the outer wheel runs fastest |
+/// | `max_angular_accel` α | 2.5 rad/s² | turning in place: the wheels' rims accelerate at α l_w/2 = 0.44 m/s², within a_max |
 /// | `start_speed` | 0 m/s | start at rest |
 /// | `end_speed` | 0 m/s | stop at the goal |
 ///
@@ -59,6 +60,7 @@ pub struct ProfileOptions {
     max_accel: f64,
     max_lateral_accel: f64,
     max_wheel_speed: f64,
+    max_angular_accel: f64,
     start_speed: f64,
     end_speed: f64,
 }
@@ -72,6 +74,7 @@ impl Default for ProfileOptions {
             max_accel: 0.5,
             max_lateral_accel: 0.3,
             max_wheel_speed: 12.0,
+            max_angular_accel: 2.5,
             start_speed: 0.0,
             end_speed: 0.0,
         }
@@ -112,6 +115,12 @@ impl ProfileOptions {
     /// Sets the wheel angular speed limit ω_max (rad/s), for both wheels.
     pub fn with_max_wheel_speed(mut self, w: f64) -> Self {
         self.max_wheel_speed = w;
+        self
+    }
+
+    /// Sets the angular acceleration limit α (rad/s²) of a turn in place.
+    pub fn with_max_angular_accel(mut self, a: f64) -> Self {
+        self.max_angular_accel = a;
         self
     }
 
@@ -157,6 +166,29 @@ impl ProfileOptions {
         self.max_wheel_speed
     }
 
+    /// The angular acceleration limit of a turn in place (rad/s²).
+    pub fn max_angular_accel(&self) -> f64 {
+        self.max_angular_accel
+    }
+
+    /// The fastest yaw rate of a turn in place (rad/s): the wheels at ω_max in opposite
+    /// directions, eq. (1) with v = 0: ω = ω_max r_w / (l_w/2).
+    pub fn max_turn_rate(&self) -> f64 {
+        self.max_wheel_speed * self.wheel_radius / (self.wheel_separation / 2.0)
+    }
+
+    /// The least time (s) to turn in place by `angle` (rad, either sign) from rest to rest:
+    /// accelerate at α, turn at [`max_turn_rate`](Self::max_turn_rate) if it is reached,
+    /// brake at α — `2√(|Δ|/α)` for a short turn, `|Δ|/ω + ω/α` for a long one.
+    pub fn turn_duration(&self, angle: f64) -> f64 {
+        let (d, w, a) = (angle.abs(), self.max_turn_rate(), self.max_angular_accel);
+        if d <= w * w / a {
+            2.0 * (d / a).sqrt()
+        } else {
+            d / w + w / a
+        }
+    }
+
     /// The start speed bound (m/s).
     pub fn start_speed(&self) -> f64 {
         self.start_speed
@@ -179,6 +211,7 @@ impl ProfileOptions {
         positive("max acceleration", self.max_accel)?;
         positive("max lateral acceleration", self.max_lateral_accel)?;
         positive("max wheel speed", self.max_wheel_speed)?;
+        positive("max angular acceleration", self.max_angular_accel)?;
         for (name, v) in [
             ("start speed", self.start_speed),
             ("end speed", self.end_speed),
@@ -613,5 +646,35 @@ mod tests {
             }
             prop_assert_eq!(p.travel_time, p.t[n - 1]);
         }
+    }
+
+    /// Turns in place: the triangular and trapezoidal yaw-rate profiles in closed form, and
+    /// one formula on both sides of their boundary.
+    #[test]
+    fn turns_in_place_in_closed_form() {
+        let o = ProfileOptions::default();
+        // ω = 12 · 0.05 / 0.175 = 3.43 rad/s, α = 2.5: a half turn never reaches ω.
+        assert!(close(o.max_turn_rate(), 12.0 * 0.05 / 0.175, 1e-15));
+        let half = o.turn_duration(std::f64::consts::PI);
+        assert!(close(
+            half,
+            2.0 * (std::f64::consts::PI / 2.5).sqrt(),
+            1e-15
+        ));
+        assert_eq!(o.turn_duration(-1.0), o.turn_duration(1.0));
+        assert_eq!(o.turn_duration(0.0), 0.0);
+        // Slow wheels: ω = 2 · 0.05 / 0.175 = 0.571 rad/s, reached after 0.23 s.
+        let slow = o.clone().with_max_wheel_speed(2.0);
+        let w = slow.max_turn_rate();
+        let want = std::f64::consts::PI / w + w / 2.5;
+        assert!(close(slow.turn_duration(std::f64::consts::PI), want, 1e-15));
+        let edge = w * w / 2.5;
+        let (below, above) = (
+            slow.turn_duration(edge * (1.0 - 1e-12)),
+            slow.turn_duration(edge * (1.0 + 1e-12)),
+        );
+        assert!(close(below, above, 1e-9), "{below} vs {above}");
+        let bad = o.with_max_angular_accel(0.0);
+        assert!(bad.validate().is_err());
     }
 }
