@@ -1,20 +1,20 @@
 //! The binding's plain-Rust layer: everything that can be checked without a JavaScript engine
-//! (request parsing, grid edits in image coordinates, flattening a plan into columns). The
-//! `#[wasm_bindgen]` skin in `lib.rs` only moves values across the boundary.
+//! (errors as the page sees them, reading the page's objects with serde, grid edits in image
+//! coordinates). The `#[wasm_bindgen]` skin in `lib.rs` only moves values across the boundary.
 
 use c2path::nalgebra::Point2;
-use c2path::{
-    Error, MapMode, Method, Occupancy, OccupancyGrid, PlanOptions, Pose, RosMapYaml, Sample, Spline,
-};
+use c2path::{End, Error, MapMode, Occupancy, OccupancyGrid, PlanOptions, Pose, RosMapYaml};
+use serde::Deserialize;
+use serde::de::{Deserializer, Visitor};
 
 /// A failure as the page sees it: the message (the core error's `Display` text), a short
-/// machine-readable `kind`, and for blocked / outside-the-map errors the end it concerns.
+/// machine-readable `kind`, and for errors about one end of the query, that end.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Failure {
-    /// `"input"` for malformed arguments, otherwise the core error variant in kebab case.
+    /// `"input"` for malformed arguments, otherwise the core's [`Error::kind`].
     pub kind: &'static str,
-    /// `"start"` or `"goal"` when the error is about one end of the query.
-    pub end: Option<&'static str>,
+    /// The core's [`Error::end`].
+    pub end: Option<End>,
     /// One line for the user.
     pub message: String,
 }
@@ -32,30 +32,9 @@ impl Failure {
 
 impl From<Error> for Failure {
     fn from(e: Error) -> Self {
-        let end = |e: c2path::End| {
-            Some(if e == c2path::End::Start {
-                "start"
-            } else {
-                "goal"
-            })
-        };
-        let (kind, end) = match &e {
-            Error::NonFinite { .. } => ("non-finite", None),
-            Error::OutOfRange { .. } => ("out-of-range", None),
-            Error::OutsideMap { end: e, .. } => ("outside-map", end(*e)),
-            Error::Blocked { end: e, .. } => ("blocked", end(*e)),
-            Error::InCollision { end: e, .. } => ("in-collision", end(*e)),
-            Error::NoPath { .. } => ("no-path", None),
-            Error::StartEqualsGoal => ("start-equals-goal", None),
-            Error::MapTooLarge { .. } => ("map-too-large", None),
-            Error::EmptyMap { .. } => ("empty-map", None),
-            Error::BadMap { .. } => ("bad-map", None),
-            Error::UnknownMethod(..) => ("unknown-method", None),
-            _ => ("error", None),
-        };
         Failure {
-            kind,
-            end,
+            kind: e.kind(),
+            end: e.end(),
             message: e.to_string(),
         }
     }
@@ -64,60 +43,114 @@ impl From<Error> for Failure {
 /// `Result` of the binding layer.
 pub type Result<T, E = Failure> = std::result::Result<T, E>;
 
-/// A planning request with the page's optional settings; `None` means the core's default.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Request {
-    /// Robot radius r (m).
-    pub robot_radius: Option<f64>,
-    /// Search cell size c (m); `None`: the robot radius.
-    pub cell_size: Option<f64>,
-    /// Anchor spacing h (m); `None`: 4 r.
-    pub spacing: Option<f64>,
-    /// Method name, as [`Method`]'s `FromStr`.
-    pub method: Option<String>,
-    /// Arc-length step of the samples (m).
-    pub sample_step: Option<f64>,
+/// The longest message made from the page's own text (an unknown key is quoted in it).
+const MAX_MESSAGE: usize = 300;
+
+/// `text` on one line and bounded: control characters escaped, cut after about
+/// [`MAX_MESSAGE`] bytes.
+fn one_line(text: &str) -> String {
+    let mut out = String::with_capacity(text.len().min(MAX_MESSAGE + 16));
+    for c in text.chars() {
+        if out.len() >= MAX_MESSAGE {
+            out.push('…');
+            break;
+        }
+        if c.is_control() {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
 }
 
-impl Request {
-    /// The core's options for this request, validated by the core.
-    ///
-    /// # Errors
-    /// The core's error for an unknown method or a bad number.
-    pub fn options(&self) -> Result<PlanOptions> {
-        let mut o = PlanOptions::default()
-            .with_cell_size(self.cell_size)
-            .with_spacing(self.spacing);
-        if let Some(r) = self.robot_radius {
-            o = o.with_robot_radius(r);
-        }
-        if let Some(m) = &self.method {
-            o = o.with_method(m.parse::<Method>()?);
-        }
-        if let Some(ds) = self.sample_step {
-            o = o.with_sample_step(ds);
-        }
-        o.validate()?;
-        Ok(o)
+/// A deserializer that reads a struct as a map of **all** its keys.
+///
+/// serde-wasm-bindgen reads a struct by looking up the field names it knows, so it never sees
+/// a key it does not know and `#[serde(deny_unknown_fields)]` has no effect
+/// (RReverser/serde-wasm-bindgen#39). Reading the object as a map hands every key to the
+/// derived visitor, which then rejects strays like `serde_json` does. Only the top-level
+/// struct is read this way; everything else goes to the wrapped deserializer unchanged.
+pub struct AllKeys<D>(pub D);
+
+impl<'de, D: Deserializer<'de>> Deserializer<'de> for AllKeys<D> {
+    type Error = D::Error;
+
+    fn deserialize_any<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, D::Error> {
+        self.0.deserialize_any(visitor)
+    }
+
+    fn deserialize_struct<V: Visitor<'de>>(
+        self,
+        _name: &'static str,
+        _fields: &'static [&'static str],
+        visitor: V,
+    ) -> Result<V::Value, D::Error> {
+        self.0.deserialize_map(visitor)
+    }
+
+    serde::forward_to_deserialize_any! {
+        bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string bytes byte_buf
+        option unit unit_struct newtype_struct seq tuple tuple_struct map enum identifier
+        ignored_any
     }
 }
 
-/// The fields of a ROS map_server YAML file, as the page read them.
-#[derive(Debug, Clone, PartialEq)]
+/// Reads the argument named `what` with serde.
+///
+/// # Errors
+/// [`Failure::input`] naming the key: `options.robot_radius: invalid type: string "big",
+/// expected f64`, `options.robotRadius: unknown field `robotRadius`, expected one of …`.
+pub fn read<'de, T: Deserialize<'de>, D: Deserializer<'de>>(what: &str, d: D) -> Result<T> {
+    read_with(what, d, |e| e.to_string())
+}
+
+/// [`read`], with `text` giving the message of the deserializer's error (serde-wasm-bindgen's
+/// displays as a JavaScript `Error`'s `toString()`, with an `Error: ` in front).
+pub fn read_with<'de, T, D>(what: &str, d: D, text: impl FnOnce(D::Error) -> String) -> Result<T>
+where
+    T: Deserialize<'de>,
+    D: Deserializer<'de>,
+{
+    serde_path_to_error::deserialize(AllKeys(d)).map_err(|e| {
+        let path = e.path().to_string();
+        let at = if path == "." {
+            what.to_owned()
+        } else {
+            format!("{what}.{path}")
+        };
+        Failure::input(one_line(&format!("{at}: {}", text(e.into_inner()))))
+    })
+}
+
+/// The planner settings of the page: [`PlanOptions`] as serde reads it, with the CLI's JSON
+/// keys (`robot_radius`, `cell_size`, `spacing`, `method`, `sample_step`, …); a missing key is
+/// the core's default. The values are checked by the core when it plans.
+///
+/// # Errors
+/// [`Failure::input`] for an unknown key or a value of the wrong type, naming the key.
+pub fn options<'de, D: Deserializer<'de>>(d: D) -> Result<PlanOptions> {
+    read("options", d)
+}
+
+/// The fields of a ROS map_server YAML file, as the page read them, with the YAML's keys.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RosMeta {
     /// Metres per pixel.
     pub resolution: f64,
-    /// World x of the image's bottom-left corner (m).
-    pub origin_x: f64,
-    /// World y of the image's bottom-left corner (m).
-    pub origin_y: f64,
+    /// World position (m) of the image's bottom-left corner: the YAML's `origin` without the
+    /// yaw (the page refuses rotated maps).
+    pub origin: [f64; 2],
     /// map_server's `negate`.
+    #[serde(default)]
     pub negate: bool,
     /// map_server's `occupied_thresh`.
     pub occupied_thresh: f64,
     /// map_server's `free_thresh`.
     pub free_thresh: f64,
     /// map_server's `mode`; `None`: trinary.
+    #[serde(default)]
     pub mode: Option<String>,
 }
 
@@ -130,7 +163,7 @@ impl RosMeta {
         Ok(RosMapYaml {
             image: Default::default(),
             resolution: self.resolution,
-            origin: Point2::new(self.origin_x, self.origin_y),
+            origin: Point2::from(self.origin),
             negate: self.negate,
             occupied_thresh: self.occupied_thresh,
             free_thresh: self.free_thresh,
@@ -248,36 +281,11 @@ pub fn fill_rect(
     changed
 }
 
-/// Points as `[x0, y0, x1, y1, …]`.
-pub fn xy(points: &[Point2<f64>]) -> Vec<f64> {
-    points.iter().flat_map(|p| [p.x, p.y]).collect()
-}
-
-/// The spline's control points, eight numbers per segment: `x0 y0 x1 y1 x2 y2 x3 y3`.
-pub fn control_points(spline: &Spline) -> Vec<f64> {
-    spline
-        .segments()
-        .iter()
-        .flat_map(|b| b.points.iter().flat_map(|p| [p.x, p.y]))
-        .collect()
-}
-
-/// The samples as columns: s, x, y, heading, curvature.
-pub fn sample_columns(samples: &[Sample]) -> [Vec<f64>; 5] {
-    let col = |f: fn(&Sample) -> f64| samples.iter().map(f).collect::<Vec<_>>();
-    [
-        col(|s| s.s),
-        col(|s| s.x),
-        col(|s| s.y),
-        col(|s| s.heading),
-        col(|s| s.curvature),
-    ]
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use c2path::{Planner, Thresholds};
+    use c2path::{Method, Planner, Thresholds};
+    use serde_json::json;
 
     fn room() -> OccupancyGrid {
         // 40 × 30 px at 0.05 m: 2 m × 1.5 m, free.
@@ -285,47 +293,61 @@ mod tests {
     }
 
     #[test]
-    fn defaults_are_the_cores() {
-        assert_eq!(
-            Request::default().options().unwrap(),
-            PlanOptions::default()
-        );
-        let o = Request {
-            robot_radius: Some(0.3),
-            method: Some("raw".into()),
-            ..Request::default()
-        }
-        .options()
-        .unwrap();
+    fn missing_keys_are_the_cores_defaults() {
+        assert_eq!(options(json!({})).unwrap(), PlanOptions::default());
+        let o =
+            options(json!({ "robot_radius": 0.3, "method": "raw", "cell_size": null })).unwrap();
         assert_eq!(o.robot_radius(), 0.3);
         assert_eq!(o.cell_size(), 0.3);
         assert_eq!(o.method(), Method::Raw);
+        // The defaults serialised read back as the defaults: the page's `defaults()`.
+        let d = serde_json::to_value(PlanOptions::default()).unwrap();
+        assert_eq!(options(d).unwrap(), PlanOptions::default());
     }
 
     #[test]
-    fn bad_requests_carry_the_core_message() {
-        let f = Request {
-            robot_radius: Some(f64::NAN),
-            ..Request::default()
+    fn unknown_keys_and_wrong_types_name_the_key() {
+        for (value, want) in [
+            (
+                json!({ "robotRadius": 0.3 }),
+                "options.robotRadius: unknown field `robotRadius`, expected one of",
+            ),
+            (
+                json!({ "robot_radius": "big" }),
+                "options.robot_radius: invalid type: string \"big\"",
+            ),
+            (
+                json!({ "method": "spline" }),
+                "options.method: unknown variant `spline`",
+            ),
+            (
+                json!({ "profile": { "max_speed": true } }),
+                "options.profile",
+            ),
+            (json!([1, 2]), "options: invalid type: sequence"),
+        ] {
+            let f = options(value).unwrap_err();
+            assert_eq!(f.kind, "input");
+            assert!(f.message.starts_with(want), "{}", f.message);
         }
-        .options()
-        .unwrap_err();
-        assert_eq!(f.kind, "non-finite");
-        assert!(f.message.contains("robot radius"), "{}", f.message);
-        let f = Request {
-            method: Some("spline".into()),
-            ..Request::default()
-        }
-        .options()
-        .unwrap_err();
-        assert_eq!(f.kind, "unknown-method");
-        assert!(f.message.contains("reproduce"), "{}", f.message);
-        assert_eq!(pose("start", &[1.0, 2.0]).unwrap_err().kind, "input");
-        assert_eq!(occupancy(3).unwrap_err().kind, "input");
     }
 
     #[test]
-    fn blocked_goal_names_the_goal() {
+    fn messages_quoting_the_page_stay_one_short_line() {
+        let key = format!("a\nb\u{1b}{}", "x".repeat(5000));
+        let mut o = serde_json::Map::new();
+        o.insert(key, json!(1));
+        let f = options(serde_json::Value::Object(o)).unwrap_err();
+        assert!(
+            !f.message.contains('\n') && !f.message.contains('\u{1b}'),
+            "{}",
+            f.message
+        );
+        assert!(f.message.len() <= MAX_MESSAGE + 16, "{}", f.message.len());
+    }
+
+    #[test]
+    fn core_errors_keep_their_kind_and_end() {
         let mut g = room();
         fill_rect(&mut g, (30, 0), (40, 30), Occupancy::Occupied);
         let planner = Planner::new(g);
@@ -338,20 +360,22 @@ mod tests {
             .unwrap_err()
             .into();
         assert!(matches!(f.kind, "blocked" | "in-collision"), "{f:?}");
-        assert_eq!(f.end, Some("goal"));
+        assert_eq!(f.end, Some(End::Goal));
+        let nan = PlanOptions::default().with_robot_radius(f64::NAN);
+        let f = Failure::from(nan.validate().unwrap_err());
+        assert_eq!(f.kind, "non-finite");
+        assert_eq!(pose("start", &[1.0, 2.0]).unwrap_err().kind, "input");
+        assert_eq!(occupancy(3).unwrap_err().kind, "input");
     }
 
     #[test]
     fn ros_metadata_reaches_the_core() {
-        let meta = RosMeta {
-            resolution: 0.05,
-            origin_x: -10.0,
-            origin_y: -10.0,
-            negate: false,
-            occupied_thresh: 0.65,
-            free_thresh: 0.196,
-            mode: None,
-        };
+        let meta: RosMeta = read(
+            "meta",
+            json!({ "resolution": 0.05, "origin": [-10.0, -10.0], "negate": false,
+                    "occupied_thresh": 0.65, "free_thresh": 0.196 }),
+        )
+        .unwrap();
         let y = meta.yaml().unwrap();
         assert_eq!(
             (y.origin, y.mode),
@@ -369,6 +393,12 @@ mod tests {
             ..meta
         };
         assert_eq!(bad.yaml().unwrap_err().kind, "bad-map");
+        let f = read::<RosMeta, _>("meta", json!({ "resolution": 0.05 })).unwrap_err();
+        assert!(
+            f.message.starts_with("meta: missing field"),
+            "{}",
+            f.message
+        );
     }
 
     #[test]
@@ -395,25 +425,5 @@ mod tests {
             .unwrap();
         let codes: Vec<u8> = (0..12).map(|i| [0, 1, 2][i % 3]).collect();
         assert_eq!(image_codes(&g), codes);
-    }
-
-    #[test]
-    fn flattening_keeps_every_number() {
-        let planner = Planner::new(room());
-        let plan = planner
-            .plan(
-                Pose::new(0.4, 0.4, 0.0),
-                Pose::new(1.6, 1.1, 1.0),
-                &PlanOptions::default(),
-            )
-            .unwrap();
-        let cp = control_points(&plan.spline);
-        assert_eq!(cp.len(), 8 * plan.spline.len());
-        assert_eq!(cp[0], plan.spline.segments()[0].points[0].x);
-        assert_eq!(xy(&plan.anchors).len(), 2 * plan.anchors.len());
-        let [s, x, _, _, k] = sample_columns(&plan.samples);
-        assert_eq!(s.len(), plan.samples.len());
-        assert_eq!(x[3], plan.samples[3].x);
-        assert_eq!(k.last(), plan.samples.last().map(|p| &p.curvature));
     }
 }

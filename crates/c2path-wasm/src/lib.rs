@@ -1,28 +1,35 @@
 //! # c2path-wasm
 //!
 //! The browser binding of [`c2path`], used by the playground in `web/`. A thin skin: every
-//! method delegates to the core crate in one step; the plain-Rust helpers it needs (request
-//! parsing, edits in image coordinates, flattening) live in [`inner`] and are unit-tested
-//! natively.
+//! method delegates to the core crate in one step, and what crosses the boundary is the core's
+//! serde schema (STYLE.md §11); the plain-Rust helpers it needs (reading the page's objects,
+//! edits in image coordinates) live in [`inner`] and are unit-tested natively.
 //!
 //! From JavaScript (`wasm-bindgen --target web`):
 //!
 //! ```js
-//! import init, { Planner } from './pkg/c2path_wasm.js';
+//! import init, { Planner, defaults } from './pkg/c2path_wasm.js';
 //! await init();
 //! const planner = Planner.fromImage(pngBytes, 0.05, 0, 0);
+//! planner.name = 'maze.png';                     // the report's `map`
 //! planner.fillRect(10, 10, 20, 20, 1);           // image columns / rows, 1 = occupied
 //! const plan = planner.plan([0.55, 7.925, 0], [9.5, 0.575, -Math.PI / 2],
-//!                           { robotRadius: 0.2, method: 'reproduce' });
-//! plan.length; plan.samples.curvature;           // numbers and Float64Arrays
+//!                           { robot_radius: 0.2, method: 'reproduce' });
+//! plan.length; plan.max_abs_curvature;           // the CLI's `--json` document, key for key
+//! plan.samples[0];                               // [s, x, y, heading, curvature]
+//! defaults().robot_radius;                       // PlanOptions::default(), serialised
 //! ```
 //!
 //! * Units are the core's: metres and **radians**; the world frame has x right, y up and the
 //!   origin at the map image's bottom-left corner. Map edits use image columns and rows (row 0
 //!   at the top), the order of a canvas `ImageData`.
+//! * `options` has the CLI JSON's snake_case keys (`robot_radius`, `cell_size`, `spacing`,
+//!   `method`, `sample_step`, …, `profile: { max_speed, … }`): a missing key is the core's
+//!   default, an unknown key or a value of the wrong type is an `"input"` error naming the key.
 //! * Errors are thrown as JavaScript `Error`s whose `message` is the core error's one-line
-//!   `Display` text, with `kind` (e.g. `"blocked"`, `"no-path"`, `"input"`) and, when the error
-//!   is about one end of the query, `end` (`"start"` / `"goal"`).
+//!   `Display` text, with `kind` (the core's `Error::kind`, e.g. `"blocked"`, `"no-path"`, or
+//!   `"input"` for a malformed argument) and, when the error is about one end of the query,
+//!   `end` (`"start"` / `"goal"`).
 //! * Every argument is validated here or by the core before use; no input makes the module
 //!   panic (a panic would be printed with `console.error`).
 #![warn(missing_docs)]
@@ -30,17 +37,20 @@
 pub mod inner;
 
 use c2path::nalgebra::Point2;
-use c2path::{
-    ClearanceReport, Method, OccupancyGrid, Plan, PlanOptions, Planner, SafeReport, Thresholds,
-};
-use inner::{Failure, Request};
-use js_sys::{Array, Float64Array, Object, Reflect};
+use c2path::{Method, OccupancyGrid, PlanOptions, PlanReport, Planner, Thresholds};
+use inner::Failure;
+use js_sys::{Array, Reflect};
+use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
 #[wasm_bindgen]
 extern "C" {
     #[wasm_bindgen(js_namespace = console, js_name = error)]
     fn console_error(message: &str);
+
+    /// `performance.now()` (ms): wasm32-unknown-unknown has no clock of its own.
+    #[wasm_bindgen(js_namespace = performance, js_name = now)]
+    fn performance_now() -> f64;
 }
 
 /// Installs a panic hook that prints the panic message with `console.error` (instead of a bare
@@ -58,10 +68,12 @@ pub fn methods() -> Vec<String> {
     Method::ALL.iter().map(|m| m.name().to_string()).collect()
 }
 
-/// The name of the core's default method ([`PlanOptions::default`]).
-#[wasm_bindgen(js_name = defaultMethod)]
-pub fn default_method() -> String {
-    PlanOptions::default().method().name().to_string()
+/// The core's default settings, [`PlanOptions::default`] serialised: the keys `plan` takes,
+/// with their values (`cell_size` and `spacing` are `null`: the robot radius and 4 × radius;
+/// `profile` holds the robot's limits of the speed profile).
+#[wasm_bindgen]
+pub fn defaults() -> Result<JsValue, JsValue> {
+    to_js(&PlanOptions::default())
 }
 
 /// The version of this module (the workspace's, shared with the core crate).
@@ -74,55 +86,34 @@ pub fn version() -> String {
 fn throw(f: Failure) -> JsValue {
     let e = js_sys::Error::new(&f.message);
     e.set_name("C2pathError");
-    let v: JsValue = e.into();
-    set(&v, "kind", f.kind);
+    let _ = Reflect::set(&e, &"kind".into(), &f.kind.into());
     if let Some(end) = f.end {
-        set(&v, "end", end);
+        let _ = Reflect::set(&e, &"end".into(), &end.to_string().into());
     }
-    v
+    e.into()
 }
 
 fn core(e: c2path::Error) -> JsValue {
     throw(e.into())
 }
 
-/// `obj[key] = value` on an object this module just created (cannot fail).
-fn set(obj: &JsValue, key: &str, value: impl Into<JsValue>) {
-    let _ = Reflect::set(obj, &JsValue::from_str(key), &value.into());
+/// `value` in the core's schema as plain JavaScript objects and arrays, laid out like
+/// `serde_json` (`None` is `null`, maps are objects).
+fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsValue> {
+    Ok(value.serialize(&serde_wasm_bindgen::Serializer::json_compatible())?)
 }
 
-fn f64s(v: &[f64]) -> Float64Array {
-    Float64Array::from(v)
-}
-
-/// `obj[key]` of the argument named `what`; `undefined` / `null` (or no object) are `None`.
-fn field(obj: &JsValue, what: &str, key: &str) -> Result<Option<JsValue>, JsValue> {
-    if obj.is_undefined() || obj.is_null() {
-        return Ok(None);
+/// Reads the argument `what` (a plain object) with serde into `T`, see [`inner::read`].
+fn from_js<T: for<'de> serde::Deserialize<'de>>(what: &str, value: JsValue) -> Result<T, JsValue> {
+    if !value.is_object() || Array::is_array(&value) {
+        return Err(throw(Failure::input(format!("{what} must be an object"))));
     }
-    let v = Reflect::get(obj, &JsValue::from_str(key))
-        .map_err(|_| throw(Failure::input(format!("{what} must be an object"))))?;
-    Ok((!v.is_undefined() && !v.is_null()).then_some(v))
-}
-
-/// An optional number `obj[key]`.
-fn opt_number(obj: &JsValue, what: &str, key: &str) -> Result<Option<f64>, JsValue> {
-    field(obj, what, key)?
-        .map(|v| {
-            v.as_f64()
-                .ok_or_else(|| throw(Failure::input(format!("{what}.{key} must be a number"))))
-        })
-        .transpose()
-}
-
-/// An optional string `obj[key]`.
-fn opt_string(obj: &JsValue, what: &str, key: &str) -> Result<Option<String>, JsValue> {
-    field(obj, what, key)?
-        .map(|v| {
-            v.as_string()
-                .ok_or_else(|| throw(Failure::input(format!("{what}.{key} must be a string"))))
-        })
-        .transpose()
+    let message = |e: serde_wasm_bindgen::Error| match JsValue::from(e).dyn_into::<js_sys::Error>()
+    {
+        Ok(e) => String::from(e.message()),
+        Err(v) => format!("{v:?}"),
+    };
+    inner::read_with(what, serde_wasm_bindgen::Deserializer::from(value), message).map_err(throw)
 }
 
 /// A map prepared for planning: the occupancy grid and, built from it, the core's
@@ -133,6 +124,7 @@ fn opt_string(obj: &JsValue, what: &str, key: &str) -> Result<Option<String>, Js
 pub struct RawPlanner {
     grid: OccupancyGrid,
     planner: Option<Planner>,
+    name: String,
 }
 
 #[wasm_bindgen(js_class = Planner)]
@@ -141,6 +133,7 @@ impl RawPlanner {
         RawPlanner {
             planner: Some(Planner::new(grid.clone())),
             grid,
+            name: String::from("map"),
         }
     }
 
@@ -183,30 +176,30 @@ impl RawPlanner {
         Ok(Self::from_grid(grid))
     }
 
-    /// A planner from the image of a ROS map_server map and its YAML metadata as an object
-    /// `{ resolution, originX, originY, negate, occupiedThresh, freeThresh, mode }` (the core's
-    /// `decode_ros_image`, which validates them; `mode` defaults to `"trinary"`).
+    /// A planner from the image of a ROS map_server map and its YAML metadata as an object with
+    /// the YAML's keys, `{ resolution, origin: [x, y], negate, occupied_thresh, free_thresh,
+    /// mode }` (the core's `decode_ros_image`, which validates them; `negate` defaults to
+    /// false, `mode` to `"trinary"`).
     ///
     /// The YAML text itself is read by the page: the core's YAML parser would triple the size
     /// of this module.
     #[wasm_bindgen(js_name = fromRosImage)]
     pub fn from_ros_image(image: &[u8], meta: JsValue) -> Result<RawPlanner, JsValue> {
-        let number = |key: &str| -> Result<f64, JsValue> {
-            opt_number(&meta, "meta", key)?
-                .ok_or_else(|| throw(Failure::input(format!("meta.{key} is required"))))
-        };
-        let negate = field(&meta, "meta", "negate")?.is_some_and(|v| v.is_truthy());
-        let ros = inner::RosMeta {
-            resolution: number("resolution")?,
-            origin_x: number("originX")?,
-            origin_y: number("originY")?,
-            negate,
-            occupied_thresh: number("occupiedThresh")?,
-            free_thresh: number("freeThresh")?,
-            mode: opt_string(&meta, "meta", "mode")?,
-        };
-        let grid = c2path::decode_ros_image(image, &ros.yaml().map_err(throw)?).map_err(core)?;
+        let meta: inner::RosMeta = from_js("meta", meta)?;
+        let grid = c2path::decode_ros_image(image, &meta.yaml().map_err(throw)?).map_err(core)?;
         Ok(Self::from_grid(grid))
+    }
+
+    /// The map's name, the `map` of every plan report (default `"map"`).
+    #[wasm_bindgen(getter)]
+    pub fn name(&self) -> String {
+        self.name.clone()
+    }
+
+    /// Sets the map's name (a preset's or a file's).
+    #[wasm_bindgen(setter)]
+    pub fn set_name(&mut self, name: String) {
+        self.name = name;
     }
 
     /// Map width (pixels).
@@ -293,18 +286,11 @@ impl RawPlanner {
             .get_or_insert_with(|| Planner::new(self.grid.clone()))
     }
 
-    /// Plans from `start` to `goal`, each `[x (m), y (m), heading (rad)]`.
+    /// Plans from `start` to `goal`, each `[x (m), y (m), heading (rad)]`, with `options`
+    /// (see the crate docs; `undefined` or `{}`: the core's defaults).
     ///
-    /// `options` (all optional): `robotRadius`, `cellSize` (`null`: the radius), `spacing`
-    /// (`null`: 4 × radius), `method` (one of [`methods`]), `sampleStep` (m).
-    ///
-    /// Returns a plain object: `method`, `spacing`, `length`, `maxAbsCurvature`, `search`
-    /// (`cellSize`, `window`, `expanded`, `latticeLength`), `waypoints` and `anchors`
-    /// (`Float64Array`s `x0, y0, x1, y1, …`), `controlPoints` (eight numbers per Bezier
-    /// segment), `samples` (`Float64Array` columns `s`, `x`, `y`, `heading`, `curvature`),
-    /// `clearance` (the core's certified check, see `clearance_object`), `safe` (what the
-    /// safe method changed, `null` for the others) and `profile` (the core's speed profile
-    /// along the samples, see `profile_object`).
+    /// Returns the core's `PlanReport`: the CLI's `--json` document, key for key (`map` is
+    /// [`name`](RawPlanner::name), `time_ms` the core's planning time by `performance.now()`).
     pub fn plan(
         &mut self,
         start: &[f64],
@@ -313,102 +299,18 @@ impl RawPlanner {
     ) -> Result<JsValue, JsValue> {
         let start = inner::pose("start", start).map_err(throw)?;
         let goal = inner::pose("goal", goal).map_err(throw)?;
-        let request = Request {
-            robot_radius: opt_number(&options, "options", "robotRadius")?,
-            cell_size: opt_number(&options, "options", "cellSize")?,
-            spacing: opt_number(&options, "options", "spacing")?,
-            method: opt_string(&options, "options", "method")?,
-            sample_step: opt_number(&options, "options", "sampleStep")?,
+        let options = if options.is_undefined() || options.is_null() {
+            PlanOptions::default()
+        } else {
+            from_js("options", options)?
         };
-        let options = request.options().map_err(throw)?;
+        let t0 = performance_now();
         let plan = self.planner().plan(start, goal, &options).map_err(core)?;
-        Ok(plan_object(&plan))
+        let time_ms = performance_now() - t0;
+        to_js(&PlanReport {
+            map: &self.name,
+            plan: &plan,
+            time_ms,
+        })
     }
-}
-
-/// The plan as a plain JavaScript object of numbers and `Float64Array`s.
-fn plan_object(plan: &Plan) -> JsValue {
-    let o: JsValue = Object::new().into();
-    set(&o, "method", plan.method.name());
-    set(&o, "spacing", plan.spacing);
-    set(&o, "length", plan.length);
-    set(&o, "maxAbsCurvature", plan.max_abs_curvature);
-    let search: JsValue = Object::new().into();
-    set(&search, "cellSize", plan.search.cell_size);
-    set(&search, "window", plan.search.window as f64);
-    set(&search, "expanded", plan.search.expanded as f64);
-    set(&search, "latticeLength", plan.search.lattice_length);
-    set(&o, "search", search);
-    set(&o, "waypoints", f64s(&inner::xy(&plan.waypoints)));
-    set(&o, "anchors", f64s(&inner::xy(&plan.anchors)));
-    set(
-        &o,
-        "controlPoints",
-        f64s(&inner::control_points(&plan.spline)),
-    );
-    let samples: JsValue = Object::new().into();
-    let [s, x, y, heading, curvature] = inner::sample_columns(&plan.samples);
-    for (key, col) in [
-        ("s", &s),
-        ("x", &x),
-        ("y", &y),
-        ("heading", &heading),
-        ("curvature", &curvature),
-    ] {
-        set(&samples, key, f64s(col));
-    }
-    set(&o, "samples", samples);
-    set(&o, "clearance", clearance_object(&plan.clearance));
-    set(
-        &o,
-        "safe",
-        plan.safe.as_ref().map_or(JsValue::NULL, safe_object),
-    );
-    set(&o, "profile", profile_object(&plan.profile));
-    o
-}
-
-/// The plan's speed profile: `travelTime` (s) and `Float64Array`s `v`, `t`, `omega`,
-/// `omegaLeft`, `omegaRight` (one per sample).
-fn profile_object(p: &c2path::Profile) -> JsValue {
-    let o: JsValue = Object::new().into();
-    set(&o, "travelTime", p.travel_time);
-    set(&o, "v", f64s(&p.v));
-    set(&o, "t", f64s(&p.t));
-    set(&o, "omega", f64s(&p.omega));
-    set(&o, "omegaLeft", f64s(&p.omega_left));
-    set(&o, "omegaRight", f64s(&p.omega_right));
-    o
-}
-
-/// The certified clearance check: `robotRadius`, `minDistance` (centre line to the nearest
-/// obstacle, m), `collisionFree`, `certified`, `violations` (`[{ sFrom, sTo, minDistance }]`).
-fn clearance_object(c: &ClearanceReport) -> JsValue {
-    let o: JsValue = Object::new().into();
-    set(&o, "robotRadius", c.robot_radius);
-    set(&o, "minDistance", c.min_distance);
-    set(&o, "collisionFree", c.collision_free);
-    set(&o, "certified", c.certified);
-    let list = Array::new();
-    for v in &c.violations {
-        let item: JsValue = Object::new().into();
-        set(&item, "sFrom", v.s_from);
-        set(&item, "sTo", v.s_to);
-        set(&item, "minDistance", v.min_distance);
-        list.push(&item);
-    }
-    set(&o, "violations", list);
-    o
-}
-
-/// What the safe method changed: `margin`, `rounds`, `refinedRegions`, `addedAnchors`,
-/// `fallback`.
-fn safe_object(r: &SafeReport) -> JsValue {
-    let o: JsValue = Object::new().into();
-    set(&o, "margin", r.margin);
-    set(&o, "rounds", r.rounds as f64);
-    set(&o, "refinedRegions", r.refined_regions as f64);
-    set(&o, "addedAnchors", r.added_anchors as f64);
-    set(&o, "fallback", r.fallback);
-    o
 }
