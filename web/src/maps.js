@@ -1,10 +1,12 @@
-// The preset maps and map files. A map here is plain data:
-//   { name, width, height, resolution, originX, originY,
-//     cells: Uint8Array   // image order (row 0 at the top): 0 free, 1 occupied, 2 unknown
-//     start, goal: { x, y, deg } | null, radius: number | null }
-// The planner is built from it with Planner.fromLuma(…, toLuma(cells), …).
+// The maps: the presets and the user's map files, each loaded straight from its bytes into a
+// wasm planner (which holds the cells from then on), a planner from cell codes (a generated
+// floor, a map in a link), and poses for maps that bring none.
+//
+// A loaded map is { planner, name, start, goal: { x, y, deg } | null, radius: number | null };
+// state.setMap makes it the page's map.
 
 import { Planner } from '../pkg/c2path_wasm.js';
+import { drawRadius, setMap, state } from './state.js';
 
 const ASSETS = new URL('../pkg/assets/', import.meta.url);
 
@@ -16,34 +18,24 @@ export const PRESETS = {
   turtlebot: { label: 'TurtleBot3 world (ROS)', load: () => turtlebot() },
 };
 
-/** Luma pixels that the core classifies back into `cells` (map_server thresholds). */
-export function toLuma(cells) {
-  const luma = new Uint8Array(cells.length);
-  for (let i = 0; i < cells.length; i++) luma[i] = cells[i] === 0 ? 255 : cells[i] === 1 ? 0 : 205;
-  return luma;
-}
-
 async function fetchOk(name) {
   const res = await fetch(new URL(name, ASSETS));
   if (!res.ok) throw new Error(`cannot load ${name}: HTTP ${res.status}`);
   return res;
 }
 
-/** Decodes PNG / PGM bytes with the core (its map_server classification). */
-export function decodeWithCore(bytes, resolution, originX, originY) {
-  const p = Planner.fromImage(bytes, resolution, originX, originY);
-  try {
-    return {
-      width: p.width,
-      height: p.height,
-      resolution,
-      originX,
-      originY,
-      cells: p.occupancy(),
-    };
-  } finally {
-    p.free();
+/**
+ * A planner of `width` × `height` cells given as codes in image order (0 free, 1 wall,
+ * 2 unknown): a free map, then one `setCells` per other state.
+ */
+export function plannerFromCodes(width, height, resolution, originX, originY, codes) {
+  const planner = Planner.fromLuma(width, height, new Uint8Array(width * height).fill(255), resolution, originX, originY);
+  for (const value of [1, 2]) {
+    const indices = [];
+    for (let i = 0; i < codes.length; i++) if (codes[i] === value) indices.push(i);
+    if (indices.length) planner.setCells(Uint32Array.from(indices), value);
   }
+  return planner;
 }
 
 let mazeCache = null;
@@ -57,11 +49,10 @@ async function maze(setting) {
     mazeCache = { png: new Uint8Array(png), json };
   }
   const { png, json } = mazeCache;
-  const map = decodeWithCore(png, json.resolution, json.origin[0], json.origin[1]);
   const s = json.settings[setting];
   const pose = (v) => ({ x: v[0], y: v[1], deg: v[2] });
   return {
-    ...map,
+    planner: Planner.fromImage(png, json.resolution, json.origin[0], json.origin[1]),
     name: `maze, ${s.name}`,
     start: pose(s.start),
     goal: pose(s.goal),
@@ -70,7 +61,7 @@ async function maze(setting) {
 }
 
 /** A deterministic office floor: 4 × 3 rooms with doors and some furniture. */
-export function rooms() {
+function rooms() {
   const room = 60; // px per room (3 m at 5 cm/px)
   const wall = 4;
   const cols = 4;
@@ -118,63 +109,19 @@ export function rooms() {
   const resolution = 0.05;
   const size = (n) => n * resolution;
   return {
+    planner: plannerFromCodes(width, height, resolution, 0, 0, cells),
     name: 'rooms',
-    width,
-    height,
-    resolution,
-    originX: 0,
-    originY: 0,
-    cells,
     // Bottom-left room heading east, to the top-right room heading north.
     start: { x: size(wall + 10), y: size(wall + 10), deg: 0 },
     goal: { x: size(width - wall - 14), y: size(height - wall - 12), deg: 90 },
-    radius: 0.2,
-  };
-}
-
-/**
- * `map` cropped to the bounding box of its known (free or occupied) cells plus `margin`
- * pixels, with the origin moved so that world coordinates stay the same.
- */
-export function cropToKnown(map, margin) {
-  const { width, height, cells } = map;
-  let c0 = width;
-  let c1 = -1;
-  let r0 = height;
-  let r1 = -1;
-  for (let r = 0; r < height; r++) {
-    for (let c = 0; c < width; c++) {
-      if (cells[r * width + c] !== 2) {
-        c0 = Math.min(c0, c);
-        c1 = Math.max(c1, c);
-        r0 = Math.min(r0, r);
-        r1 = Math.max(r1, r);
-      }
-    }
-  }
-  if (c1 < 0) return map;
-  c0 = Math.max(0, c0 - margin);
-  r0 = Math.max(0, r0 - margin);
-  c1 = Math.min(width - 1, c1 + margin);
-  r1 = Math.min(height - 1, r1 + margin);
-  const w = c1 - c0 + 1;
-  const h = r1 - r0 + 1;
-  const out = new Uint8Array(w * h);
-  for (let r = 0; r < h; r++) out.set(cells.subarray((r0 + r) * width + c0, (r0 + r) * width + c0 + w), r * w);
-  return {
-    ...map,
-    width: w,
-    height: h,
-    cells: out,
-    originX: map.originX + c0 * map.resolution,
-    // The bottom row of the crop is image row r1.
-    originY: map.originY + (height - 1 - r1) * map.resolution,
+    radius: null,
   };
 }
 
 /**
  * The metadata of a ROS map_server YAML file (flat `key: value` lines, `origin: [x, y, yaw]`)
- * in the form Planner.fromRosImage takes; the core validates the values.
+ * as Planner.fromRosImage takes it (the YAML's keys, `origin` without the yaw); the core
+ * validates the values.
  */
 export function parseRosYaml(text) {
   const fields = {};
@@ -190,32 +137,14 @@ export function parseRosYaml(text) {
   if (origin.length !== 3) throw new Error('bad map file: `origin` must be [x, y, yaw]');
   if (Math.abs(origin[2]) > 1e-9) throw new Error(`bad map file: origin yaw ${origin[2]} — rotated maps are not supported`);
   const negate = need('negate');
-  return {
+  const meta = {
     resolution: Number(need('resolution')),
-    originX: origin[0],
-    originY: origin[1],
+    origin: origin.slice(0, 2),
     negate: negate === '1' || negate === 'true',
-    occupiedThresh: Number(need('occupied_thresh')),
-    freeThresh: Number(need('free_thresh')),
-    mode: fields.mode || undefined,
+    occupied_thresh: Number(need('occupied_thresh')),
+    free_thresh: Number(need('free_thresh')),
   };
-}
-
-/** A ROS map_server map (YAML text + image bytes) through the core's map_server decoder. */
-export function decodeRosMap(yaml, bytes) {
-  const p = Planner.fromRosImage(bytes, parseRosYaml(yaml));
-  try {
-    return {
-      width: p.width,
-      height: p.height,
-      resolution: p.resolution,
-      originX: p.originX,
-      originY: p.originY,
-      cells: p.occupancy(),
-    };
-  } finally {
-    p.free();
-  }
+  return fields.mode ? { ...meta, mode: fields.mode } : meta;
 }
 
 async function turtlebot() {
@@ -223,15 +152,29 @@ async function turtlebot() {
     fetchOk('ros/turtlebot3_world.yaml').then((r) => r.text()),
     fetchOk('ros/turtlebot3_world.pgm').then((r) => r.arrayBuffer()),
   ]);
-  // The 384 × 384 px map is mostly unknown space around a 5 m arena: show the arena.
-  const map = cropToKnown(decodeRosMap(yaml, new Uint8Array(pgm)), 6);
   return {
-    ...map,
+    planner: Planner.fromRosImage(new Uint8Array(pgm), parseRosYaml(yaml)),
     name: 'TurtleBot3 world',
     start: { x: -1.95, y: -0.5, deg: 0 },
     goal: { x: 1.95, y: 0.5, deg: 0 },
     radius: 0.12,
   };
+}
+
+/** 8-bit luma of an image the browser decodes (JPEG, WebP, …), transparency as white. */
+async function browserLuma(bytes) {
+  const bitmap = await createImageBitmap(new Blob([bytes]));
+  const { width, height } = bitmap;
+  const ctx = new OffscreenCanvas(width, height).getContext('2d');
+  ctx.drawImage(bitmap, 0, 0);
+  const rgba = ctx.getImageData(0, 0, width, height).data;
+  const luma = new Uint8Array(width * height);
+  for (let i = 0; i < luma.length; i++) {
+    const a = rgba[4 * i + 3] / 255;
+    const y = 0.299 * rgba[4 * i] + 0.587 * rgba[4 * i + 1] + 0.114 * rgba[4 * i + 2];
+    luma[i] = Math.round(y * a + 255 * (1 - a));
+  }
+  return { width, height, luma };
 }
 
 /**
@@ -245,34 +188,56 @@ export async function mapFromFiles(files, resolution) {
   const image = list.find((f) => f !== yamlFile);
   if (!image) throw new Error('a ROS map needs its image too: select or drop the .yaml and the image together');
   const bytes = new Uint8Array(await image.arrayBuffer());
-  const base = { name: image.name, start: null, goal: null, radius: null };
-  if (yamlFile) return { ...base, ...decodeRosMap(await yamlFile.text(), bytes) };
+  const loaded = (planner) => ({ planner, name: image.name, start: null, goal: null, radius: null });
+  if (yamlFile) return loaded(Planner.fromRosImage(bytes, parseRosYaml(await yamlFile.text())));
   try {
-    return { ...base, ...decodeWithCore(bytes, resolution, 0, 0) };
+    return loaded(Planner.fromImage(bytes, resolution, 0, 0));
   } catch (coreError) {
-    let bitmap;
+    let decoded;
     try {
-      bitmap = await createImageBitmap(new Blob([bytes]));
+      decoded = await browserLuma(bytes);
     } catch {
       throw coreError;
     }
-    const { width, height } = bitmap;
-    const canvas = new OffscreenCanvas(width, height);
-    const ctx = canvas.getContext('2d');
-    ctx.drawImage(bitmap, 0, 0);
-    const rgba = ctx.getImageData(0, 0, width, height).data;
-    const luma = new Uint8Array(width * height);
-    for (let i = 0; i < luma.length; i++) {
-      const a = rgba[4 * i + 3] / 255;
-      const y = 0.299 * rgba[4 * i] + 0.587 * rgba[4 * i + 1] + 0.114 * rgba[4 * i + 2];
-      luma[i] = Math.round(y * a + 255 * (1 - a));
-    }
-    const p = Planner.fromLuma(width, height, luma, resolution, 0, 0);
-    try {
-      return { ...base, width, height, resolution, originX: 0, originY: 0, cells: p.occupancy() };
-    } finally {
-      p.free();
-    }
+    return loaded(Planner.fromLuma(decoded.width, decoded.height, decoded.luma, resolution, 0, 0));
+  }
+}
+
+/** Switches to preset `id` (maze1 if unknown) with its poses and radius unless `keepPoses`. */
+export async function usePreset(id, keepPoses = false) {
+  const known = id in PRESETS ? id : 'maze1';
+  const loaded = await PRESETS[known].load();
+  state.preset = known;
+  setMap(loaded);
+  if (!keepPoses) {
+    state.start = { ...loaded.start };
+    state.goal = { ...loaded.goal };
+    state.radius = loaded.radius ?? state.defaults.robot_radius;
+  }
+}
+
+/**
+ * Switches to a loaded map; poses of its own are taken, else the current ones are kept if
+ * they lie on it, else free spots near its corners are chosen.
+ */
+export function useCustomMap(loaded) {
+  state.preset = 'custom';
+  setMap(loaded);
+  const map = state.map;
+  if (loaded.start) {
+    state.start = loaded.start;
+    state.goal = loaded.goal;
+    return;
+  }
+  const inside = (p) => {
+    const x = (p.x - map.originX) / map.resolution;
+    const y = (p.y - map.originY) / map.resolution;
+    return x >= 0 && y >= 0 && x <= map.width && y <= map.height;
+  };
+  if (!inside(state.start) || !inside(state.goal)) {
+    const poses = defaultPoses(map, drawRadius());
+    state.start = poses.start;
+    state.goal = poses.goal;
   }
 }
 

@@ -1,44 +1,33 @@
 // The map canvas: the occupancy grid, the planned paths coloured by |κ|, clearance
 // violations, overlays and the start / goal markers; world ↔ screen transforms; hit tests.
+// It draws plans as the binding returns them (points `[x, y]`, segments of four control
+// points) with the sample columns of planning.js.
 
 import { fitCanvas } from './chart.js';
+import { CELL_RGB, GOAL_COLOR, START_COLOR, VIOLATION_COLOR, colormap, methodColor } from './palette.js';
 
-export const METHOD_COLORS = {
-  raw: '#f97316',
-  regression: '#a855f7',
-  reproduce: '#0ea5e9',
-  safe: '#10b981',
-};
-export const methodColor = (m) => METHOD_COLORS[m] || '#64748b';
-export const START_COLOR = '#16a34a';
-export const GOAL_COLOR = '#2563eb';
-export const VIOLATION_COLOR = '#ef4444';
-
-// The |κ| scale: calm blue for straight stretches to hot orange for tight turns (kept clear of
-// the red of clearance violations).
-const SCALE = ['#1d4ed8', '#2563eb', '#0891b2', '#0d9488', '#16a34a', '#65a30d', '#ca8a04', '#ea580c', '#c2410c'];
-const hex = (h) => [1, 3, 5].map((i) => parseInt(h.slice(i, i + 2), 16));
-const SCALE_RGB = SCALE.map(hex);
-
-/** The colour of t ∈ [0, 1] on the |κ| scale. */
-export function colormap(t) {
-  const x = Math.min(1, Math.max(0, t)) * (SCALE_RGB.length - 1);
-  const i = Math.min(SCALE_RGB.length - 2, Math.floor(x));
-  const f = x - i;
-  const a = SCALE_RGB[i];
-  const b = SCALE_RGB[i + 1];
-  const c = [0, 1, 2].map((k) => Math.round(a[k] + (b[k] - a[k]) * f));
-  return `rgb(${c[0]},${c[1]},${c[2]})`;
+/**
+ * The image window `{ c0, r0, w, h }` shown of a map: the bounding box of its known (free or
+ * occupied) cells plus `margin` pixels, so that a map that is mostly unknown space (a ROS
+ * map around a small arena) shows the arena; the whole map when nothing is known.
+ */
+export function knownWindow({ width, height, cells }, margin = 6) {
+  let [c0, c1, r0, r1] = [width, -1, height, -1];
+  for (let r = 0; r < height; r++) {
+    for (let c = 0; c < width; c++) {
+      if (cells[r * width + c] !== 2) {
+        c0 = Math.min(c0, c);
+        c1 = Math.max(c1, c);
+        r0 = Math.min(r0, r);
+        r1 = Math.max(r1, r);
+      }
+    }
+  }
+  if (c1 < 0) return { c0: 0, r0: 0, w: width, h: height };
+  [c0, r0] = [Math.max(0, c0 - margin), Math.max(0, r0 - margin)];
+  [c1, r1] = [Math.min(width - 1, c1 + margin), Math.min(height - 1, r1 + margin)];
+  return { c0, r0, w: c1 - c0 + 1, h: r1 - r0 + 1 };
 }
-
-/** A CSS linear-gradient of the |κ| scale (for the legend). */
-export const colormapGradient = () => `linear-gradient(to right, ${SCALE.join(', ')})`;
-
-const CELL_RGB = [
-  [255, 255, 255], // free
-  [38, 44, 56], // occupied
-  [203, 210, 220], // unknown
-];
 
 export class MapView {
   constructor(canvas) {
@@ -51,9 +40,10 @@ export class MapView {
     this.oy = 0;
   }
 
-  /** Uses `map` (see maps.js) and paints all its cells. */
+  /** Uses `map` (state.map: reads its `cells` when painting) and paints all its cells. */
   setMap(map) {
     this.map = map;
+    this.window = knownWindow(map);
     this.bitmap.width = map.width;
     this.bitmap.height = map.height;
     this.image = new ImageData(map.width, map.height);
@@ -87,10 +77,12 @@ export class MapView {
     this.h = h;
     if (!this.map) return;
     const m = 8;
+    const win = this.window;
     const avail = Math.max(20, h - insets.top - insets.bottom);
-    this.scale = Math.max(0.05, Math.min((w - 2 * m) / this.map.width, avail / this.map.height));
-    this.ox = (w - this.scale * this.map.width) / 2;
-    this.oy = insets.top + (avail - this.scale * this.map.height) / 2;
+    this.scale = Math.max(0.05, Math.min((w - 2 * m) / win.w, avail / win.h));
+    // Screen position of image pixel (0, 0), so that the window is centred.
+    this.ox = (w - this.scale * win.w) / 2 - win.c0 * this.scale;
+    this.oy = insets.top + (avail - this.scale * win.h) / 2 - win.r0 * this.scale;
   }
 
   /** Screen (CSS px) of world (x, y). */
@@ -142,7 +134,7 @@ export class MapView {
   }
 
   /**
-   * Draws everything. `scene` = { results: [{ method, plan, primary }], poses, radius,
+   * Draws everything. `scene` = { results: [{ method, plan, columns, primary }], poses, radius,
    * show, kScale, preview: { kind: 'rect'|'brush', … } | null, focus: 'start'|'goal'|null }.
    */
   render(scene) {
@@ -151,16 +143,18 @@ export class MapView {
     ctx.clearRect(0, 0, this.w, this.h);
     if (!map) return;
     ctx.imageSmoothingEnabled = false;
-    ctx.drawImage(this.bitmap, this.ox, this.oy, map.width * this.scale, map.height * this.scale);
+    const { c0, r0, w, h } = this.window;
+    const [x0, y0] = [this.ox + c0 * this.scale, this.oy + r0 * this.scale];
+    ctx.drawImage(this.bitmap, c0, r0, w, h, x0, y0, w * this.scale, h * this.scale);
     ctx.strokeStyle = '#94a3b8';
     ctx.lineWidth = 1;
-    ctx.strokeRect(this.ox - 0.5, this.oy - 0.5, map.width * this.scale + 1, map.height * this.scale + 1);
+    ctx.strokeRect(x0 - 0.5, y0 - 0.5, w * this.scale + 1, h * this.scale + 1);
 
     const ok = scene.results.filter((r) => r.plan);
     const primary = ok.find((r) => r.primary);
     // Other methods first, the primary on top.
-    for (const r of ok) if (!r.primary) this.drawPlain(r.plan, methodColor(r.method), scene);
-    if (primary) this.drawPrimary(primary.plan, scene);
+    for (const r of ok) if (!r.primary) this.drawPlain(r, methodColor(r.method), scene);
+    if (primary) this.drawPrimary(primary, scene);
     this.drawPreview(scene.preview);
     this.drawScaleBar();
     this.drawMarker(scene.poses.start, scene.radius, START_COLOR, 'S', scene.focus === 'start', scene.blocked === 'start');
@@ -177,6 +171,17 @@ export class MapView {
     }
   }
 
+  /** A path through `points` (`[x, y]` each), for stroking. */
+  pointPath(points) {
+    const { ctx } = this;
+    ctx.beginPath();
+    points.forEach(([x, y], i) => {
+      const [px, py] = this.toScreen(x, y);
+      if (i === 0) ctx.moveTo(px, py);
+      else ctx.lineTo(px, py);
+    });
+  }
+
   /** The indices of samples with s in [a, b]. */
   static sampleRange(s, a, b) {
     let i = 0;
@@ -186,30 +191,25 @@ export class MapView {
     return [Math.max(0, i - 1), Math.min(s.length, j + 1)];
   }
 
-  drawOverlays(plan, scene, color) {
+  drawOverlays(r, scene, color) {
     const { ctx } = this;
     const { show } = scene;
-    if (show.disks) this.drawDisks(plan, scene.radius, color);
+    const { plan } = r;
+    if (show.disks) this.drawDisks(r, scene.radius, color);
     if (show.polygon) {
-      const cp = plan.controlPoints;
       ctx.strokeStyle = 'rgba(71, 85, 105, 0.8)';
       ctx.lineWidth = 1;
       ctx.setLineDash([4, 3]);
-      ctx.beginPath();
-      for (let k = 0; k < cp.length; k += 8) {
-        for (let j = 0; j < 4; j++) {
-          const [px, py] = this.toScreen(cp[k + 2 * j], cp[k + 2 * j + 1]);
-          if (j === 0) ctx.moveTo(px, py);
-          else ctx.lineTo(px, py);
-        }
+      for (const segment of plan.segments) {
+        this.pointPath(segment);
+        ctx.stroke();
       }
-      ctx.stroke();
       ctx.setLineDash([]);
       ctx.fillStyle = '#fff';
       ctx.strokeStyle = '#475569';
-      for (let k = 0; k < cp.length; k += 8) {
-        for (const j of [1, 2]) {
-          const [px, py] = this.toScreen(cp[k + 2 * j], cp[k + 2 * j + 1]);
+      for (const segment of plan.segments) {
+        for (const [x, y] of [segment[1], segment[2]]) {
+          const [px, py] = this.toScreen(x, y);
           ctx.beginPath();
           ctx.rect(px - 2.5, py - 2.5, 5, 5);
           ctx.fill();
@@ -218,19 +218,13 @@ export class MapView {
       }
     }
     if (show.waypoints) {
-      const w = plan.waypoints;
       ctx.strokeStyle = 'rgba(100, 116, 139, 0.7)';
       ctx.lineWidth = 1;
-      ctx.beginPath();
-      for (let i = 0; i < w.length; i += 2) {
-        const [px, py] = this.toScreen(w[i], w[i + 1]);
-        if (i === 0) ctx.moveTo(px, py);
-        else ctx.lineTo(px, py);
-      }
+      this.pointPath(plan.waypoints);
       ctx.stroke();
       ctx.fillStyle = '#64748b';
-      for (let i = 0; i < w.length; i += 2) {
-        const [px, py] = this.toScreen(w[i], w[i + 1]);
+      for (const [x, y] of plan.waypoints) {
+        const [px, py] = this.toScreen(x, y);
         ctx.fillRect(px - 1.5, py - 1.5, 3, 3);
       }
     }
@@ -238,10 +232,9 @@ export class MapView {
 
   drawAnchors(plan, color) {
     const { ctx } = this;
-    const a = plan.anchors;
     ctx.lineWidth = 1.5;
-    for (let i = 0; i < a.length; i += 2) {
-      const [px, py] = this.toScreen(a[i], a[i + 1]);
+    for (const [x, y] of plan.anchors) {
+      const [px, py] = this.toScreen(x, y);
       ctx.beginPath();
       ctx.arc(px, py, 3.5, 0, 2 * Math.PI);
       ctx.fillStyle = '#fff';
@@ -251,15 +244,15 @@ export class MapView {
     }
   }
 
-  drawDisks(plan, radius, color) {
+  drawDisks({ plan, columns }, radius, color) {
     const { ctx } = this;
-    const { s, x, y } = plan.samples;
+    const { s, x, y } = columns;
     const n = s.length;
     if (!n) return;
     const total = s[n - 1];
     const step = Math.max(radius, total / 80);
-    const bad = plan.clearance ? plan.clearance.violations : [];
-    const inViolation = (v) => bad.some((b) => v >= b.sFrom && v <= b.sTo);
+    const bad = plan.clearance.violations;
+    const inViolation = (v) => bad.some((b) => v >= b.s_from && v <= b.s_to);
     const rpx = radius * this.pxPerM;
     let next = 0;
     for (let i = 0; i < n; i++) {
@@ -279,16 +272,15 @@ export class MapView {
     }
   }
 
-  drawViolations(plan, width) {
-    if (!plan.clearance) return;
+  drawViolations({ plan, columns }, width) {
     const { ctx } = this;
-    const { s, x, y } = plan.samples;
+    const { s, x, y } = columns;
     ctx.strokeStyle = VIOLATION_COLOR;
     ctx.lineWidth = width;
     ctx.lineCap = 'round';
     ctx.globalAlpha = 0.75;
     for (const v of plan.clearance.violations) {
-      const [i, j] = MapView.sampleRange(s, v.sFrom, v.sTo);
+      const [i, j] = MapView.sampleRange(s, v.s_from, v.s_to);
       this.polyline(x, y, i, j);
       ctx.stroke();
     }
@@ -296,11 +288,11 @@ export class MapView {
     ctx.lineCap = 'butt';
   }
 
-  drawPlain(plan, color, scene) {
+  drawPlain(r, color, scene) {
     const { ctx } = this;
-    this.drawOverlays(plan, { ...scene, show: { ...scene.show, waypoints: false, polygon: false, disks: false } }, color);
-    const { x, y } = plan.samples;
-    this.drawViolations(plan, 8);
+    this.drawOverlays(r, { ...scene, show: { ...scene.show, waypoints: false, polygon: false, disks: false } }, color);
+    const { x, y } = r.columns;
+    this.drawViolations(r, 8);
     ctx.lineJoin = 'round';
     this.polyline(x, y);
     ctx.strokeStyle = 'rgba(255,255,255,0.9)';
@@ -309,15 +301,15 @@ export class MapView {
     ctx.strokeStyle = color;
     ctx.lineWidth = 2.25;
     ctx.stroke();
-    if (scene.show.anchors) this.drawAnchors(plan, color);
+    if (scene.show.anchors) this.drawAnchors(r.plan, color);
   }
 
-  drawPrimary(plan, scene) {
+  drawPrimary(r, scene) {
     const { ctx } = this;
-    const { s, x, y, curvature } = plan.samples;
+    const { s, x, y, curvature } = r.columns;
     const n = s.length;
-    this.drawOverlays(plan, scene, '#0ea5e9');
-    this.drawViolations(plan, 10);
+    this.drawOverlays(r, scene, '#0ea5e9');
+    this.drawViolations(r, 10);
     ctx.lineJoin = 'round';
     ctx.lineCap = 'round';
     this.polyline(x, y);
@@ -339,7 +331,7 @@ export class MapView {
       i = j;
     }
     ctx.lineCap = 'butt';
-    if (scene.show.anchors) this.drawAnchors(plan, '#0f172a');
+    if (scene.show.anchors) this.drawAnchors(r.plan, '#0f172a');
   }
 
   drawPreview(p) {
@@ -372,9 +364,11 @@ export class MapView {
     let m = 1;
     for (const c of [0.5, 1, 2, 5, 10, 20, 50]) if (c * ppm <= 140) m = c;
     // Under the map's bottom-left corner when there is room, else inside it.
-    const below = this.oy + this.map.height * this.scale + 22 <= this.h;
-    const x0 = this.ox + (below ? 2 : 12);
-    const y0 = this.oy + this.map.height * this.scale + (below ? 20 : -14);
+    const { c0, r0, h } = this.window;
+    const bottom = this.oy + (r0 + h) * this.scale;
+    const below = bottom + 22 <= this.h;
+    const x0 = this.ox + c0 * this.scale + (below ? 2 : 12);
+    const y0 = bottom + (below ? 20 : -14);
     const len = m * ppm;
     ctx.fillStyle = 'rgba(255,255,255,0.85)';
     ctx.fillRect(x0 - 6, y0 - 16, len + 12, 24);

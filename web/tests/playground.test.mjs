@@ -59,10 +59,9 @@ async function replanned(page, action) {
 /** Screen position (page px) of the primary plan's sample at fraction `f` of its length. */
 const pathPoint = (page, f) =>
   page.evaluate((f) => {
-    const r = window.playground.results.find((x) => x.primary);
-    const { x, y, heading } = r.plan.samples;
-    const i = Math.floor(f * (x.length - 1));
-    return { screen: window.playground.toScreen(x[i], y[i]), x: x[i], y: y[i], heading: heading[i] };
+    const { samples } = window.playground.results.find((x) => x.primary).plan;
+    const [, x, y, heading] = samples[Math.floor(f * (samples.length - 1))];
+    return { screen: window.playground.toScreen(x, y), x, y, heading };
   }, f);
 
 describe('playground', () => {
@@ -84,13 +83,12 @@ describe('playground', () => {
         const ctx = canvas.getContext('2d');
         const rect = canvas.getBoundingClientRect();
         const dpr = canvas.width / rect.width;
-        const r = window.playground.results.find((x) => x.primary);
-        const { x, y } = r.plan.samples;
+        const { samples } = window.playground.results.find((x) => x.primary).plan;
         let hits = 0;
         const probes = 20;
         for (let k = 1; k <= probes; k++) {
-          const i = Math.floor((k / (probes + 1)) * (x.length - 1));
-          const [px, py] = window.playground.toScreen(x[i], y[i]);
+          const [, x, y] = samples[Math.floor((k / (probes + 1)) * (samples.length - 1))];
+          const [px, py] = window.playground.toScreen(x, y);
           const d = ctx.getImageData(Math.round((px - rect.left) * dpr), Math.round((py - rect.top) * dpr), 1, 1).data;
           if (Math.max(d[0], d[1], d[2]) - Math.min(d[0], d[1], d[2]) > 60) hits++;
         }
@@ -248,7 +246,10 @@ describe('playground', () => {
         attempt('pose', () => p.plan([1, 1], [1.5, 1, 0], {}));
         attempt('nan', () => p.plan([0.5, 0.5, NaN], [1.5, 1, 0], {}));
         attempt('method', () => p.plan([0.5, 0.5, 0], [1.5, 1, 0], { method: 'spline' }));
-        attempt('option', () => p.plan([0.5, 0.5, 0], [1.5, 1, 0], { robotRadius: 'big' }));
+        attempt('option', () => p.plan([0.5, 0.5, 0], [1.5, 1, 0], { robot_radius: 'big' }));
+        attempt('key', () => p.plan([0.5, 0.5, 0], [1.5, 1, 0], { robotRadius: 0.2 }));
+        attempt('options', () => p.plan([0.5, 0.5, 0], [1.5, 1, 0], 'safe'));
+        attempt('meta', () => Planner.fromRosImage(new Uint8Array([1]), { resolution: 0.05 }));
         attempt('outside', () => p.plan([0.5, 0.5, 0], [5, 1, 0], {}));
         attempt('same', () => p.plan([0.5, 0.5, 0], [0.5, 0.5, 0], {}));
         attempt('index', () => p.setCells(new Uint32Array([5000]), 1));
@@ -262,8 +263,12 @@ describe('playground', () => {
       assert.match(thrown.png, /^true\|bad-map\|/);
       assert.match(thrown.pose, /^true\|input\|\|start must be \[x, y, heading\]/);
       assert.match(thrown.nan, /^true\|non-finite\|\|start heading must be a finite number/);
-      assert.match(thrown.method, /^true\|unknown-method\|\|unknown method `spline`/);
-      assert.match(thrown.option, /^true\|input\|\|options.robotRadius must be a number/);
+      // Options are read with serde: a method name it does not know is a bad value of `method`.
+      assert.match(thrown.method, /^true\|input\|\|options.method: unknown variant `spline`, expected one of `raw`/);
+      assert.match(thrown.option, /^true\|input\|\|options.robot_radius: invalid type: string "big", expected f64/);
+      assert.match(thrown.key, /^true\|input\|\|options.robotRadius: unknown field `robotRadius`, expected one of `robot_radius`/);
+      assert.match(thrown.options, /^true\|input\|\|options must be an object/);
+      assert.match(thrown.meta, /^true\|input\|\|meta: missing field `origin`/);
       assert.match(thrown.outside, /^true\|outside-map\|goal\|goal \(5, 1\) is outside the map/);
       assert.match(thrown.same, /^true\|start-equals-goal\|/);
       assert.match(thrown.index, /^true\|input\|\|cell index 5000 is outside/);
@@ -301,7 +306,7 @@ describe('playground', () => {
           const tt = await statValue(page, 'stat-travel-time');
           assert.ok(Math.abs(tt - want.profile.travel_time) <= 1e-9, `${m}: travel time ${tt} vs CLI ${want.profile.travel_time}`);
         }
-        const anchors = await page.evaluate(() => window.playground.results[0].plan.anchors.length / 2);
+        const anchors = await page.evaluate(() => window.playground.results[0].plan.anchors.length);
         assert.equal(anchors, want.anchors.length, `${m}: anchors`);
         seen.add(s.maxK.toFixed(9));
       }
