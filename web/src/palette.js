@@ -1,15 +1,15 @@
-// The page's colours, in one place: the methods', the markers', the map cells' and the |κ|
-// scale.
+// The page's colours, in one place: each method's colour is the CLI's (method_colour in
+// crates/c2path-cli/src/render.rs, Okabe–Ito hues; a test there fails if the two drift).
 
 /** Each method's colour, in comparisons and legends. */
 export const METHOD_COLORS = {
-  raw: '#f97316',
-  regression: '#a855f7',
-  reproduce: '#0ea5e9',
-  safe: '#10b981',
+  raw: '#e69f00',
+  regression: '#0072b2',
+  reproduce: '#009e73',
+  safe: '#cc79a7',
 };
 /** The colour of a method the palette does not know. */
-export const OTHER_METHOD_COLOR = '#64748b';
+export const OTHER_METHOD_COLOR = '#56b4e9';
 export const methodColor = (m) => METHOD_COLORS[m] || OTHER_METHOD_COLOR;
 
 /** The single plan's series on the charts. */

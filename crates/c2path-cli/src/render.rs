@@ -712,3 +712,39 @@ pub fn plan_png(pic: &PlanPicture, plan: &Plan) -> Result<(), Failure> {
     };
     write_png(&scene, pic.path).map_err(crate::fail)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The colour of `key` in the page's palette (`key: '#rrggbb'` or `KEY = '#rrggbb'`).
+    fn page_colour(palette: &str, key: &str) -> Option<RGBColor> {
+        let line = palette.lines().find(|l| {
+            let l = l.trim_start();
+            l.starts_with(&format!("{key}:")) || l.contains(&format!(" {key} ="))
+        })?;
+        let hex = line.split('\'').nth(1)?.strip_prefix('#')?;
+        let byte = |i: usize| u8::from_str_radix(hex.get(i..i + 2)?, 16).ok();
+        Some(RGBColor(byte(0)?, byte(2)?, byte(4)?))
+    }
+
+    /// The playground colours each method as the pictures do (issue 12): the page's palette
+    /// file must hold `method_colour` for every method and for an unknown one.
+    #[test]
+    fn the_page_palette_is_the_pictures() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../web/src/palette.js");
+        let palette = std::fs::read_to_string(path).expect("web/src/palette.js");
+        for m in Method::ALL {
+            assert_eq!(
+                page_colour(&palette, m.name()),
+                Some(method_colour(m.name())),
+                "{}",
+                m.name()
+            );
+        }
+        assert_eq!(
+            page_colour(&palette, "OTHER_METHOD_COLOR"),
+            Some(method_colour("another")),
+        );
+    }
+}
