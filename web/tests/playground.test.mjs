@@ -280,15 +280,7 @@ describe('playground', () => {
   test('every method gives the max |κ| and length the CLI computes for the same inputs', async () => {
     const methods = await withMethods();
     assert.ok(methods.length >= 3, `methods: ${methods}`);
-    const cli = {};
-    for (const m of methods) {
-      const { stdout } = await run('cargo', ['run', '-q', '-p', 'c2path-cli', '--', 'plan', '--method', m, '--json', '-'], {
-        cwd: ROOT,
-        maxBuffer: 1 << 28,
-        timeout: 20 * 60 * 1000,
-      });
-      cli[m] = JSON.parse(stdout);
-    }
+    const cli = await cliPlans(methods);
     await withPage('', async (page) => {
       const seen = new Set();
       for (const m of methods) {
@@ -311,6 +303,26 @@ describe('playground', () => {
         seen.add(s.maxK.toFixed(9));
       }
       assert.equal(seen.size, methods.length, 'the methods differ in max |κ|');
+    });
+  });
+
+  test('the binding returns the CLI\'s JSON document, key for key, and Export JSON writes it', async () => {
+    const methods = await withMethods();
+    const cli = await cliPlans(methods);
+    await withPage('', async (page) => {
+      for (const m of methods) {
+        await replanned(page, () => page.selectOption('#method', m));
+        const plan = await page.evaluate(() => window.playground.results[0].plan);
+        assert.deepEqual(keys(plan), keys(cli[m]), `${m}: the keys of the plan object and of the CLI's JSON`);
+        const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-json')]);
+        const doc = JSON.parse(readFileSync(await download.path(), 'utf8'));
+        assert.deepEqual(keys(doc.plans[0]), keys(cli[m]), `${m}: the keys of Export JSON and of the CLI's JSON`);
+        assert.ok('safe' in doc.plans[0], `${m}: Export JSON has safe`);
+        if (m === 'safe') {
+          assert.equal(typeof doc.plans[0].safe.margin, 'number', 'the safe method says what it changed');
+          assert.deepEqual(doc.plans[0].safe, cli[m].safe);
+        } else assert.equal(doc.plans[0].safe, null);
+      }
     });
   });
 
@@ -544,6 +556,33 @@ describe('playground', () => {
     });
   });
 });
+
+/** The CLI's `plan --method M --json -` document of each method (run once per method). */
+const cliRuns = new Map();
+async function cliPlans(methods) {
+  const out = {};
+  for (const m of methods) {
+    if (!cliRuns.has(m)) {
+      cliRuns.set(
+        m,
+        run('cargo', ['run', '-q', '-p', 'c2path-cli', '--', 'plan', '--method', m, '--json', '-'], {
+          cwd: ROOT,
+          maxBuffer: 1 << 28,
+          timeout: 20 * 60 * 1000,
+        }).then(({ stdout }) => JSON.parse(stdout)),
+      );
+    }
+    out[m] = await cliRuns.get(m);
+  }
+  return out;
+}
+
+/** The keys of `v`, recursively: an object's sorted keys with theirs, an array's elements'. */
+function keys(v) {
+  if (Array.isArray(v)) return v.map(keys);
+  if (v !== null && typeof v === 'object') return Object.fromEntries(Object.keys(v).sort().map((k) => [k, keys(v[k])]));
+  return '·';
+}
 
 /** The methods the wasm module offers, asked in a throwaway page. */
 async function withMethods() {
