@@ -6,7 +6,9 @@
 //! tests of the same inputs are in web/tests/playground.test.mjs, "bad inputs are errors".)
 
 use c2path::nalgebra::Point2;
-use c2path::{Occupancy, OccupancyGrid, PlanOptions, PlanReport, Planner, Thresholds};
+use c2path::{
+    Occupancy, OccupancyGrid, PlanOptions, PlanReport, Planner, ProfileOptions, Thresholds,
+};
 use c2path_wasm::inner::{self, Failure, RosMeta};
 use serde::de::value::{Error as ValueError, MapDeserializer};
 use serde::de::{Deserializer, IntoDeserializer, Visitor};
@@ -158,8 +160,8 @@ fn options_of_the_wrong_shape_are_input_errors_naming_the_key() {
         ),
         (json!({ "profile": 1 }), "options.profile: invalid type"),
         (
-            json!({ "profile": { "max_speed": 1.0 } }),
-            "options.profile: missing field",
+            json!({ "profile": { "max_speed": "fast" } }),
+            "options.profile.max_speed: invalid type",
         ),
         (json!([0.2]), "options: invalid type"),
         (json!("safe"), "options: invalid type"),
@@ -170,6 +172,13 @@ fn options_of_the_wrong_shape_are_input_errors_naming_the_key() {
         assert!(f.message.starts_with(want), "{value}: {}", f.message);
         assert_clean(&f);
     }
+    // A nested options object may name only some of its keys: the rest are the defaults.
+    let o = inner::options(json!({ "profile": { "max_speed": 1.0 } })).unwrap();
+    assert_eq!(o.profile().max_speed(), 1.0);
+    assert_eq!(
+        o.profile().max_accel(),
+        ProfileOptions::default().max_accel()
+    );
     // Every key the core serialises is one it reads back.
     let all = serde_json::to_value(PlanOptions::default()).unwrap();
     assert_eq!(inner::options(all).unwrap(), PlanOptions::default());
@@ -276,15 +285,12 @@ fn images_and_ros_metadata_from_the_page() {
     }
 }
 
-/// A small deterministic generator (no dev-dependency needed): xorshift64*.
-struct Rng(u64);
+/// The tests' seeded generator (`fastrand`), with the page's kinds of numbers.
+struct Rng(fastrand::Rng);
 
 impl Rng {
     fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
+        self.0.u64(..)
     }
 
     /// Mostly a plausible number in `[lo, hi)`, sometimes any bit pattern or a special value.
@@ -305,7 +311,7 @@ impl Rng {
 /// on a map the user painted. A plan or a clean `Failure`, never a panic.
 #[test]
 fn page_inputs_never_panic() {
-    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+    let mut rng = Rng(fastrand::Rng::with_seed(0x9e37_79b9_7f4a_7c15));
     let methods = ["raw", "regression", "reproduce", "safe", "bogus"];
     let mut plans = 0;
     for _ in 0..500 {

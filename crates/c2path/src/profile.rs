@@ -51,8 +51,11 @@ const MAX_PROFILE_SAMPLES: usize = 10_000_000;
 ///
 /// The start and end speeds are upper bounds: a sharp turn right at the start, or a goal too
 /// close to brake for, lowers them.
+///
+/// Deserialised, every missing field takes its default and an unknown one is an error.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
 pub struct ProfileOptions {
     wheel_radius: f64,
     wheel_separation: f64,

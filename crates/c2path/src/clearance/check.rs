@@ -519,7 +519,7 @@ mod tests {
         // 8 m parallel to the wall's top, 1 µm too close: the Lipschitz bound alone would need
         // pieces of 2 µm (80 000 pieces at the interval tolerance); the wall's grown rectangle
         // holds the whole line.
-        let few = ClearanceOptions::default().max_pieces(4);
+        let few = ClearanceOptions::default().with_max_pieces(4);
         let y = 1.0 + r - 1e-6;
         let rep = obs
             .check_spline(&line((1.0, y), (9.0, y)), r, &few)
@@ -549,7 +549,7 @@ mod tests {
             Point2::new(9.0, y1),
         );
         let rep = obs
-            .check_bezier(&b, r, &ClearanceOptions::default().max_pieces(200))
+            .check_bezier(&b, r, &ClearanceOptions::default().with_max_pieces(200))
             .unwrap();
         assert_eq!(rep.violations.len(), 1, "{rep:?}");
         let v = rep.violations[0];
@@ -596,7 +596,7 @@ mod tests {
         assert!(full.certified, "{full:?}");
         assert!((full.min_distance - 0.3).abs() < 1e-3, "{full:?}");
         let tiny = obs
-            .check_bezier(&b, 0.25, &ClearanceOptions::default().max_pieces(1))
+            .check_bezier(&b, 0.25, &ClearanceOptions::default().with_max_pieces(1))
             .unwrap();
         assert!(!tiny.certified && tiny.collision_free, "{tiny:?}");
         assert!(tiny.min_distance >= full.min_distance - 1e-3);
@@ -615,9 +615,9 @@ mod tests {
             );
         }
         for bad in [
-            o.interval_tolerance(0.0),
-            o.distance_accuracy(f64::NAN),
-            o.max_pieces(0),
+            o.with_interval_tolerance(0.0),
+            o.with_distance_accuracy(f64::NAN),
+            o.with_max_pieces(0),
         ] {
             assert!(obs.check_spline(&s, 0.2, &bad).is_err());
         }

@@ -21,9 +21,11 @@ pub const DEFAULT_MAX_PIECES: usize = 1_000_000;
 ///
 /// Private fields with consuming setters; `Default` gives [`DEFAULT_INTERVAL_TOLERANCE`],
 /// [`DEFAULT_DISTANCE_ACCURACY`] and [`DEFAULT_MAX_PIECES`]. Values are validated when the
-/// check runs.
+/// check runs. Deserialised, every missing field takes its default and an unknown one is an
+/// error.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
 pub struct ClearanceOptions {
     pub(super) interval_tolerance: f64,
     pub(super) distance_accuracy: f64,
@@ -48,20 +50,20 @@ impl ClearanceOptions {
 
     /// Arc-length tolerance (m, finite, > 0) of the ends of each reported violation: a piece
     /// of the curve shorter than this that contains a violating point is reported whole.
-    pub fn interval_tolerance(mut self, tolerance: f64) -> Self {
+    pub fn with_interval_tolerance(mut self, tolerance: f64) -> Self {
         self.interval_tolerance = tolerance;
         self
     }
 
     /// Accuracy (m, finite, > 0) of the reported minimum distances.
-    pub fn distance_accuracy(mut self, accuracy: f64) -> Self {
+    pub fn with_distance_accuracy(mut self, accuracy: f64) -> Self {
         self.distance_accuracy = accuracy;
         self
     }
 
     /// The most curve pieces (≥ 1) one check may examine, counting every hull query; when the
     /// budget runs out the report is not [`certified`](ClearanceReport::certified).
-    pub fn max_pieces(mut self, max_pieces: usize) -> Self {
+    pub fn with_max_pieces(mut self, max_pieces: usize) -> Self {
         self.max_pieces = max_pieces;
         self
     }
