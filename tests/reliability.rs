@@ -872,7 +872,7 @@ fn collinear_turn_back_and_opposite_headings_are_valid_c2_curves() {
         assert_c2(&s, &anchors, sh, gh);
         let t = ArcLengthTable::new(&s, 1e-9).unwrap();
         assert!(t.total_length() >= (anchors[anchors.len() - 1] - anchors[0]).norm());
-        let k = s.max_abs_curvature(1e-3);
+        let k = s.max_abs_curvature();
         assert!(!k.is_nan());
         for smp in sample(&s, &t, t.total_length() / 50.0).unwrap() {
             assert!(smp.x.is_finite() && smp.y.is_finite() && !smp.curvature.is_nan());
@@ -1002,7 +1002,7 @@ proptest! {
         match Spline::fit(&anchors, sh, gh) {
             Ok(s) => {
                 prop_assert!(s.segments().iter().all(|b| b.is_finite()));
-                let _ = s.max_abs_curvature(acc);
+                prop_assert!(!s.max_abs_curvature().is_nan());
                 if let Ok(t) = ArcLengthTable::new(&s, acc) {
                     let _ = equidistant_points(&t, step);
                     let _ = sample(&s, &t, step);

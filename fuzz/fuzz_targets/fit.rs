@@ -23,7 +23,6 @@ struct Input {
     accuracy: Num,
     spacing: Num,
     step: Num,
-    curvature_accuracy: Num,
 }
 
 fuzz_target!(|input: Input| {
@@ -60,7 +59,8 @@ fuzz_target!(|input: Input| {
         let u = d.normalize();
         assert!((u.x - hd.cos()).abs() < 1e-6 && (u.y - hd.sin()).abs() < 1e-6);
     }
-    let _ = spline.max_abs_curvature(input.curvature_accuracy.get(|v| 10f64.powf(v / 16.0)));
+    let k = spline.max_abs_curvature_at();
+    assert!(!k.value.is_nan() && k.value >= 0.0 && k.segment < segs.len());
     let acc = input.accuracy.get(|v| 10f64.powf(v / 8.0));
     let Ok(table) = ArcLengthTable::new(&spline, acc) else {
         return;

@@ -41,9 +41,9 @@ pub use clearance::{
     DEFAULT_MAX_PIECES, Obstacles, TOUCH_TOLERANCE, Violation,
 };
 pub use curve::{
-    ArcLengthTable, ArcLengthWalker, CubicBezier, CurveMetrics, DEFAULT_ACCURACY,
-    DEFAULT_CURVATURE_ACCURACY, DUPLICATE_TOLERANCE, MAX_ANCHORS, MAX_COORDINATE, MIN_ACCURACY,
-    Spline, curve_metrics, heading_vector, segment_length,
+    ArcLengthTable, ArcLengthWalker, CubicBezier, CurvatureMax, CurveMetrics, DEFAULT_ACCURACY,
+    DUPLICATE_TOLERANCE, MAX_ANCHORS, MAX_COORDINATE, MIN_ACCURACY, Spline, SplineCurvatureMax,
+    curve_metrics, heading_vector, segment_length,
 };
 pub use error::{End, Error, Result};
 pub use map::{

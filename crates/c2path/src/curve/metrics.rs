@@ -22,7 +22,7 @@ use crate::error::{Error, Result, finite};
 pub struct CurveMetrics {
     /// Arc length covered by the samples, `s_n − s_0` (m).
     pub length: f64,
-    /// The largest sampled |κ| (1/m). (`Plan::max_abs_curvature` is the refined maximum of
+    /// The largest sampled |κ| (1/m). (`Plan::max_abs_curvature` is the exact maximum of
     /// the curve itself.)
     pub max_abs_curvature: f64,
     /// `∫ |dκ/ds| ds` (1/m).

@@ -1,8 +1,9 @@
-//! Stages 3–5, the curve: one cubic Bezier segment, the C² spline through anchors, its arc
-//! length (the u ↔ s table) and its smoothness measures.
+//! Stages 3–5, the curve: one cubic Bezier segment and its exact max |κ|, the C² spline through
+//! anchors, its arc length (the u ↔ s table) and its smoothness measures.
 
 mod arclength;
 mod bezier;
+mod curvature;
 mod metrics;
 mod spline;
 
@@ -10,9 +11,7 @@ pub use arclength::{
     ArcLengthTable, ArcLengthWalker, DEFAULT_ACCURACY, MIN_ACCURACY, segment_length,
 };
 pub use bezier::CubicBezier;
+pub use curvature::{CurvatureMax, SplineCurvatureMax};
 pub(crate) use metrics::check_samples;
 pub use metrics::{CurveMetrics, curve_metrics};
-pub use spline::{
-    DEFAULT_CURVATURE_ACCURACY, DUPLICATE_TOLERANCE, MAX_ANCHORS, MAX_COORDINATE, Spline,
-    heading_vector,
-};
+pub use spline::{DUPLICATE_TOLERANCE, MAX_ANCHORS, MAX_COORDINATE, Spline, heading_vector};

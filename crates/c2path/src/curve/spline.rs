@@ -12,10 +12,8 @@
 use nalgebra::{Point2, Vector2};
 
 use super::bezier::CubicBezier;
+use super::curvature::SplineCurvatureMax;
 use crate::error::{Error, Result, finite};
-
-/// The default relative accuracy of [`Spline::max_abs_curvature`]: 0.1 %.
-pub const DEFAULT_CURVATURE_ACCURACY: f64 = 1e-3;
 
 /// Anchors closer than this (in metres) count as the same point.
 pub const DUPLICATE_TOLERANCE: f64 = 1e-9;
@@ -221,24 +219,37 @@ impl Spline {
         self.segments[self.segments.len() - 1].end()
     }
 
-    /// The largest |κ| along the curve, in 1/m.
+    /// The largest |κ| along the curve, in 1/m: [`Spline::max_abs_curvature_at`]'s value.
+    pub fn max_abs_curvature(&self) -> f64 {
+        self.max_abs_curvature_at().value
+    }
+
+    /// The largest |κ| along the curve (1/m) and where it is: the maximum over the segments of
+    /// [`CubicBezier::max_abs_curvature`] (exact, never below the true maximum, ~10⁻¹⁵
+    /// relative above it on ordinary segments; `+∞` at a cusp), the first segment on ties.
     ///
-    /// Each segment's |κ| is sampled at 32 equal steps of `u`; every sampled local maximum
-    /// (and each end) is then refined by golden-section search until the bracketing values
-    /// agree to `accuracy` (relative), so the result is a true local maximum of |κ| to that
-    /// accuracy rather than just the largest sample. `∞` if the curve has a cusp.
-    /// A non-finite or non-positive `accuracy` is replaced by
-    /// [`DEFAULT_CURVATURE_ACCURACY`].
-    pub fn max_abs_curvature(&self, accuracy: f64) -> f64 {
-        let accuracy = if accuracy.is_finite() && accuracy > 0.0 {
-            accuracy
-        } else {
-            DEFAULT_CURVATURE_ACCURACY
+    /// # Performance
+    /// O(n), allocation-free; about 0.1–1 µs per segment.
+    pub fn max_abs_curvature_at(&self) -> SplineCurvatureMax {
+        let mut best = SplineCurvatureMax {
+            value: 0.0,
+            segment: 0,
+            u: 0.0,
         };
-        self.segments
-            .iter()
-            .map(|s| segment_max_abs_curvature(s, accuracy))
-            .fold(0.0, f64::max)
+        for (segment, s) in self.segments.iter().enumerate() {
+            let m = s.max_abs_curvature();
+            if m.value > best.value {
+                best = SplineCurvatureMax {
+                    value: m.value,
+                    segment,
+                    u: m.u,
+                };
+                if m.value == f64::INFINITY {
+                    break;
+                }
+            }
+        }
+        best
     }
 }
 
@@ -299,64 +310,6 @@ fn validate_anchors(anchors: &[Point2<f64>]) -> Result<()> {
     }
 }
 
-fn segment_max_abs_curvature(seg: &CubicBezier, accuracy: f64) -> f64 {
-    const SAMPLES: usize = 32;
-    let k = |u: f64| seg.curvature(u).abs();
-    let vals: Vec<f64> = (0..=SAMPLES)
-        .map(|i| k(i as f64 / SAMPLES as f64))
-        .collect();
-    let mut best = 0.0_f64;
-    for i in 0..=SAMPLES {
-        let left = if i > 0 {
-            vals[i - 1]
-        } else {
-            f64::NEG_INFINITY
-        };
-        let right = if i < SAMPLES {
-            vals[i + 1]
-        } else {
-            f64::NEG_INFINITY
-        };
-        if vals[i] >= left && vals[i] >= right {
-            let lo = i.saturating_sub(1) as f64 / SAMPLES as f64;
-            let hi = (i + 1).min(SAMPLES) as f64 / SAMPLES as f64;
-            best = best.max(vals[i]).max(golden_max(&k, lo, hi, accuracy));
-        }
-    }
-    best
-}
-
-/// Golden-section search for a maximum of `f` on `[a, b]`.
-fn golden_max(f: &impl Fn(f64) -> f64, mut a: f64, mut b: f64, accuracy: f64) -> f64 {
-    const INV_PHI: f64 = 0.618_033_988_749_894_8;
-    let mut c = b - (b - a) * INV_PHI;
-    let mut d = a + (b - a) * INV_PHI;
-    let (mut fc, mut fd) = (f(c), f(d));
-    for _ in 0..200 {
-        if !fc.is_finite() || !fd.is_finite() {
-            return f64::INFINITY;
-        }
-        let hi = fc.max(fd);
-        if (fc - fd).abs() <= accuracy * 0.25 * hi || (b - a) < 1e-14 {
-            break;
-        }
-        if fc > fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - (b - a) * INV_PHI;
-            fc = f(c);
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + (b - a) * INV_PHI;
-            fd = f(d);
-        }
-    }
-    fc.max(fd).max(f(a)).max(f(b))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -372,7 +325,7 @@ mod tests {
         let p = s.segments()[0].points;
         assert!((p[1] - Point2::new(1.0, 0.0)).norm() < 1e-15);
         assert!((p[2] - Point2::new(2.0, 0.0)).norm() < 1e-15);
-        assert_eq!(s.max_abs_curvature(1e-3), 0.0);
+        assert_eq!(s.max_abs_curvature(), 0.0);
     }
 
     #[test]
@@ -384,7 +337,7 @@ mod tests {
             let d = seg.points[1] - seg.points[0];
             assert!((d - Vector2::new(1.0 / 3.0, 0.0)).norm() < 1e-14);
         }
-        assert!(s.max_abs_curvature(1e-3) < 1e-12);
+        assert!(s.max_abs_curvature() < 1e-12);
     }
 
     #[test]
@@ -443,17 +396,21 @@ mod tests {
     }
 
     #[test]
-    fn max_curvature_refines_beyond_samples() {
-        // A sharp turn: the max lies between samples; the refined value must be at least the
-        // best of a very dense sampling (up to the 0.1 % accuracy).
+    fn max_curvature_is_at_least_every_dense_sample() {
+        // A sharp turn: the max lies between samples; the exact value must be at least the
+        // best of a very dense sampling, and within its resolution.
         let s = Spline::fit(&pts(&[(0.0, 0.0), (1.0, 0.0), (1.05, 0.9)]), 0.0, 1.5).unwrap();
-        let k = s.max_abs_curvature(1e-3);
+        let k = s.max_abs_curvature();
         let dense = s
             .segments()
             .iter()
             .flat_map(|seg| (0..=100_000).map(move |i| seg.curvature(f64::from(i) / 1e5).abs()))
             .fold(0.0, f64::max);
-        assert!(k >= dense * (1.0 - 1e-3), "{k} vs {dense}");
+        assert!(k >= dense, "{k} vs {dense}");
         assert!(k <= dense * (1.0 + 1e-6), "{k} vs {dense}");
+        let at = s.max_abs_curvature_at();
+        assert_eq!(at.value, k);
+        let seg = &s.segments()[at.segment];
+        assert!((seg.curvature(at.u).abs() - k).abs() <= 1e-12 * k);
     }
 }

@@ -7,7 +7,7 @@ use nalgebra::Point2;
 use super::safe::{DEFAULT_MAX_REFINEMENTS, SafeInputs, SafeReport, push_from_walls, safe_smooth};
 use crate::clearance::{ClearanceOptions, ClearanceReport, Obstacles, TOUCH_TOLERANCE};
 use crate::curve::{ArcLengthTable, DEFAULT_ACCURACY};
-use crate::curve::{DEFAULT_CURVATURE_ACCURACY, DUPLICATE_TOLERANCE, MAX_ANCHORS, Spline};
+use crate::curve::{DUPLICATE_TOLERANCE, MAX_ANCHORS, Spline};
 use crate::error::{End, Error, Result, finite, positive};
 use crate::map::OccupancyGrid;
 use crate::resample::{Method, regression_search, reproduce};
@@ -65,7 +65,7 @@ impl Pose {
 /// | `clearance` | [`ClearanceOptions::default`] | settings of the certified check |
 /// | `sample_step` | 0.01 m | arc-length step of the output samples |
 /// | `accuracy` | [`DEFAULT_ACCURACY`] | arc-length table accuracy (m) |
-/// | `curvature_accuracy` | [`DEFAULT_CURVATURE_ACCURACY`] | relative accuracy of max \|κ\| |
+/// | `curvature_accuracy` | 10⁻³ | unused: max \|κ\| is exact ([`Spline::max_abs_curvature`]) |
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PlanOptions {
@@ -93,7 +93,7 @@ impl Default for PlanOptions {
             search: SearchAlgorithm::AStar,
             sample_step: 0.01,
             accuracy: DEFAULT_ACCURACY,
-            curvature_accuracy: DEFAULT_CURVATURE_ACCURACY,
+            curvature_accuracy: 1e-3,
             safety_margin: None,
             max_refinements: DEFAULT_MAX_REFINEMENTS,
             clearance: ClearanceOptions::default(),
@@ -144,7 +144,8 @@ impl PlanOptions {
         self
     }
 
-    /// Sets the relative accuracy of the max |κ| search.
+    /// Sets the former relative accuracy of the max |κ| search; unused (still validated):
+    /// [`Spline::max_abs_curvature`] is now exact.
     pub fn curvature_accuracy(mut self, a: f64) -> Self {
         self.curvature_accuracy = a;
         self
@@ -279,7 +280,8 @@ pub struct Plan {
     pub spline: Spline,
     /// Its arc length (m).
     pub length: f64,
-    /// Its largest |κ| (1/m).
+    /// Its largest |κ| (1/m): the exact maximum ([`Spline::max_abs_curvature`]), an upper
+    /// bound within ~10⁻¹⁵ relative.
     pub max_abs_curvature: f64,
     /// Samples every `sample_step` of arc length, plus the end.
     pub samples: Vec<Sample>,
@@ -487,7 +489,7 @@ impl Planner {
             },
             waypoints,
             anchors: spline.anchors(),
-            max_abs_curvature: spline.max_abs_curvature(options.curvature_accuracy),
+            max_abs_curvature: spline.max_abs_curvature(),
             spline,
             length,
             samples,
