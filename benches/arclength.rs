@@ -1,5 +1,6 @@
 //! Arc length (eq. 15–16): the u ↔ s table build and s → u queries, with kurbo's `arclen` on
-//! the same segments as the peer, in the same run.
+//! the same segments as the peer, in the same run; and the exact max |κ| on the same splines,
+//! with the sampled search it replaced (issue 14) as the peer.
 //!
 //! Accuracy is matched: the table's total length is good to `ACCURACY`, so the per-segment
 //! peers (kurbo's `arclen`, c2path's `segment_length`) get `ACCURACY / n` per segment, which
@@ -8,7 +9,8 @@
 use std::hint::black_box;
 
 use c2path::nalgebra::Point2;
-use c2path::{ArcLengthTable, Spline, segment_length};
+use c2path::{ArcLengthTable, CubicBezier, Spline, segment_length};
+use c2path_suite::sampled_max_abs_curvature;
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use kurbo::{CubicBez, ParamCurveArclen};
 
@@ -114,9 +116,60 @@ fn bench_arclength(c: &mut Criterion<ThreadCpu>) {
     }
 }
 
+/// `n` sharp turns: the cusp of (0,0),(1,1),(0,1),(1,0) opened to min |B′| = 10⁻ᵏ,
+/// k = 1…6 (the degenerate case: coefficients recomputed locally, double-double values).
+fn near_cusps(n: usize) -> Vec<CubicBezier> {
+    let p = |x: f64, y: f64| Point2::new(x, y);
+    (0..n)
+        .map(|i| {
+            let m = 10f64.powi(-((i % 6) as i32 + 1));
+            CubicBezier::new(p(0.0, 0.0), p(1.0, 1.0), p(0.0, 1.0), p(1.0 + 4.0 * m, 0.0))
+        })
+        .collect()
+}
+
+fn bench_curvature(c: &mut Criterion<ThreadCpu>) {
+    let mut group = cpu::group(c, "curvature/max_abs", 20, 2);
+    let cases = [10usize, 100, 1_000]
+        .map(|n| (n.to_string(), spline(n).segments().to_vec()))
+        .into_iter()
+        .chain([("near-cusp-60".to_string(), near_cusps(60))]);
+    for (name, segs) in cases {
+        let exact = segs
+            .iter()
+            .map(|s| s.max_abs_curvature().value)
+            .fold(0.0, f64::max);
+        let old = segs
+            .iter()
+            .map(|s| sampled_max_abs_curvature(s, 1e-3))
+            .fold(0.0, f64::max);
+        // The sampled search evaluates |κ| in f64: within ~10⁻¹⁰ of the truth near the cusps.
+        assert!(
+            exact >= old * (1.0 - 1e-9),
+            "{name}: {exact} vs sampled {old}"
+        );
+        group.throughput(Throughput::Elements(segs.len() as u64));
+        group.bench_with_input(BenchmarkId::new("c2path-exact", &name), &segs, |b, segs| {
+            b.iter(|| {
+                segs.iter()
+                    .map(|s| black_box(s).max_abs_curvature().value)
+                    .fold(0.0, f64::max)
+            });
+        });
+        group.bench_with_input(BenchmarkId::new("sampled-1e-3", &name), &segs, |b, segs| {
+            b.iter(|| {
+                segs.iter()
+                    .map(|s| sampled_max_abs_curvature(black_box(s), 1e-3))
+                    .fold(0.0, f64::max)
+            });
+        });
+    }
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     config = cpu::config();
-    targets = bench_arclength
+    targets = bench_arclength, bench_curvature
 }
 criterion_main!(benches);

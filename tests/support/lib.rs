@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use c2path::nalgebra::Point2;
-use c2path::{OccupancyGrid, Pose, Scenario, Thresholds, load_image};
+use c2path::{CubicBezier, OccupancyGrid, Pose, Scenario, Thresholds, load_image};
 use serde_json::Value;
 
 /// The workspace root.
@@ -72,4 +72,62 @@ pub fn xorshift(mut seed: u64) -> impl FnMut() -> u64 {
         seed ^= seed << 17;
         seed
     }
+}
+
+/// The sampled max |κ| of `seg` that `Spline::max_abs_curvature(accuracy)` computed before
+/// issue 14 (now exact): |κ| at 33 equal steps of u, every sampled local maximum refined by
+/// golden-section search until its two probes agree to `accuracy` (relative). Kept as the
+/// peer of `benches/arclength.rs` and the witness of `tests/curvature.rs`; it runs low when
+/// the probes straddle a sharp peak.
+pub fn sampled_max_abs_curvature(seg: &CubicBezier, accuracy: f64) -> f64 {
+    const SAMPLES: usize = 32;
+    const INV_PHI: f64 = 0.618_033_988_749_894_8;
+    let k = |u: f64| seg.curvature(u).abs();
+    let vals: Vec<f64> = (0..=SAMPLES)
+        .map(|i| k(i as f64 / SAMPLES as f64))
+        .collect();
+    let mut best = 0.0_f64;
+    for i in 0..=SAMPLES {
+        let left = if i > 0 {
+            vals[i - 1]
+        } else {
+            f64::NEG_INFINITY
+        };
+        let right = if i < SAMPLES {
+            vals[i + 1]
+        } else {
+            f64::NEG_INFINITY
+        };
+        if vals[i] < left || vals[i] < right {
+            continue;
+        }
+        let mut a = i.saturating_sub(1) as f64 / SAMPLES as f64;
+        let mut b = (i + 1).min(SAMPLES) as f64 / SAMPLES as f64;
+        let mut c = b - (b - a) * INV_PHI;
+        let mut d = a + (b - a) * INV_PHI;
+        let (mut fc, mut fd) = (k(c), k(d));
+        for _ in 0..200 {
+            if !fc.is_finite() || !fd.is_finite() {
+                return f64::INFINITY;
+            }
+            if (fc - fd).abs() <= accuracy * 0.25 * fc.max(fd) || (b - a) < 1e-14 {
+                break;
+            }
+            if fc > fd {
+                b = d;
+                d = c;
+                fd = fc;
+                c = b - (b - a) * INV_PHI;
+                fc = k(c);
+            } else {
+                a = c;
+                c = d;
+                fc = fd;
+                d = a + (b - a) * INV_PHI;
+                fd = k(d);
+            }
+        }
+        best = best.max(vals[i]).max(fc.max(fd).max(k(a)).max(k(b)));
+    }
+    best
 }

@@ -287,6 +287,14 @@ struct Prepared {
     /// D₀×D₁, D₀×D₂, D₁×D₂ in double-double, and the bound on their errors.
     cr: [Dd; 3],
     cr_err: [f64; 3],
+    /// The Bernstein coefficients of c = d × d′, (2a, b, 2c), and of c′, (2(b − 2a), 2(2c − b)),
+    /// their magnitudes (sums of absolute values) and bounds on their errors.
+    cc: [f64; 3],
+    cc_mag: [f64; 3],
+    cc_err: [f64; 3],
+    ccp: [f64; 2],
+    ccp_mag: [f64; 2],
+    ccp_err: [f64; 2],
     /// Bounds on |d′| over [0, 1] and on |d″|.
     dp_max: f64,
     dpp: f64,
@@ -374,7 +382,23 @@ impl Prepared {
         let (c, ec) = cross_dd(d[1], dl[1], d[2], dl[2]);
         let dp_max = 2.0 * norm(e[0]).max(norm(e[1])) * (1.0 + 8.0 * U);
         let dpp = 2.0 * norm([e[1][0] - e[0][0], e[1][1] - e[0][1]]) * (1.0 + 8.0 * U);
+        let up = 1.0 + 8.0 * U;
+        let cc = [2.0 * a.hi, b.hi, 2.0 * c.hi];
+        let cc_mag = cc.map(|x| x.abs() * up);
+        // hi is within u of the double-double value, which is within `e` of the product.
+        let cc_err = [0, 1, 2].map(|i| (U * cc_mag[i] + [2.0 * ea, eb, 2.0 * ec][i]) * up);
+        // c′'s coefficients 2(C₁ − C₀), 2(C₂ − C₁): one more rounding of their magnitude.
+        let ccp_mag = [2.0 * (cc_mag[1] + cc_mag[0]), 2.0 * (cc_mag[2] + cc_mag[1])];
         Ok(Prepared {
+            cc,
+            cc_mag,
+            cc_err,
+            ccp: [2.0 * (cc[1] - cc[0]), 2.0 * (cc[2] - cc[1])],
+            ccp_mag,
+            ccp_err: [
+                (2.0 * (cc_err[1] + cc_err[0]) + U * ccp_mag[0]) * up,
+                (2.0 * (cc_err[2] + cc_err[1]) + U * ccp_mag[1]) * up,
+            ],
             d,
             dl,
             e,
@@ -579,13 +603,20 @@ struct Node {
 }
 
 /// f64 values of d, d′, d″ at u with componentwise error bounds.
+/// c = d × d′ and c′ = d × d″ come from the double-double cross products of the polygon
+/// (not from the rounded d, d′), so that nearly straight segments keep their relative accuracy.
 struct Local {
+    u: f64,
     d: V2,
     ed: V2,
     d1: V2,
     ed1: V2,
     d2: V2,
     ed2: V2,
+    c: f64,
+    ec: f64,
+    cp: f64,
+    ecp: f64,
 }
 
 /// A bound on the error of x·y given bounds on the errors of x and y.
@@ -593,16 +624,8 @@ fn mul_err(x: f64, ex: f64, y: f64, ey: f64) -> f64 {
     x.abs() * ey + ex * y.abs() + ex * ey
 }
 
-/// `a × b` of computed vectors with componentwise error bounds, and a bound on its error
+/// `a · b` of computed vectors with componentwise error bounds, and a bound on its error
 /// (propagated, plus the three roundings: 2u of the two products' magnitudes).
-fn cross_err(a: V2, ea: V2, b: V2, eb: V2) -> (f64, f64) {
-    let err = mul_err(a[0], ea[0], b[1], eb[1])
-        + mul_err(a[1], ea[1], b[0], eb[0])
-        + 2.0 * U * ((a[0] * b[1]).abs() + (a[1] * b[0]).abs());
-    (cross(a, b), err)
-}
-
-/// `a · b` likewise.
 fn dot_err(a: V2, ea: V2, b: V2, eb: V2) -> (f64, f64) {
     let err = mul_err(a[0], ea[0], b[0], eb[0])
         + mul_err(a[1], ea[1], b[1], eb[1])
@@ -656,13 +679,22 @@ impl Prepared {
         let w = [v * v, 2.0 * u * v, u * u];
         let [d0, d1, d2] = self.d;
         let m = self.d.map(abs2);
+        let (cc, cm, ce) = (&self.cc, &self.cc_mag, &self.cc_err);
         let mut l = Local {
+            u,
             d: [0.0; 2],
             ed: [0.0; 2],
             d1: [0.0; 2],
             ed1: [0.0; 2],
             d2: [0.0; 2],
             ed2: [0.0; 2],
+            c: cc[0] * w[0] + cc[1] * w[1] + cc[2] * w[2],
+            // Rounding (weights, products, sums: ≤ 5u of the magnitudes) + the inputs' errors.
+            ec: 6.0 * U * (cm[0] * w[0] + cm[1] * w[1] + cm[2] * w[2])
+                + (ce[0] * w[0] + ce[1] * w[1] + ce[2] * w[2]),
+            cp: self.ccp[0] * v + self.ccp[1] * u,
+            ecp: 4.0 * U * (self.ccp_mag[0] * v + self.ccp_mag[1] * u)
+                + (self.ccp_err[0] * v + self.ccp_err[1] * u),
         };
         for c in 0..2 {
             l.d[c] = d0[c] * w[0] + d1[c] * w[1] + d2[c] * w[2];
@@ -676,10 +708,9 @@ impl Prepared {
     }
 
     /// N(u) = 2c′f − 3cf′ from d, d′, d″ at u, a bound on its error, and N′(u).
-    fn n_direct(l: &Local) -> (f64, f64, f64) {
-        let (d, d1, d2) = (l.d, l.d1, l.d2);
-        let (c, ec) = cross_err(d, l.ed, d1, l.ed1);
-        let (cp, ecp) = cross_err(d, l.ed, d2, l.ed2);
+    fn n_direct(&self, l: &Local) -> (f64, f64, f64) {
+        let (d, d1) = (l.d, l.d1);
+        let (c, ec, cp, ecp) = (l.c, l.ec, l.cp, l.ecp);
         let (f, ef) = dot_err(d, l.ed, d, l.ed);
         let (fp, efp) = dot_err(d, l.ed, d1, l.ed1);
         let (fp, efp) = (2.0 * fp, 2.0 * efp);
@@ -688,16 +719,16 @@ impl Prepared {
             + 3.0 * mul_err(c, ec, fp, efp)
             + 3.0 * U * (2.0 * (cp * f).abs() + 3.0 * (c * fp).abs()))
             * (1.0 + 16.0 * U);
-        // N′ = 2c″f − c′f′ − 3cf″, c″ = d′ × d″, f″ = 2(|d′|² + d·d″).
-        let cpp = cross(d1, d2);
-        let fpp = 2.0 * (dot(d1, d1) + dot(d, d2));
+        // N′ = 2c″f − c′f′ − 3cf″, f″ = 2(|d′|² + d·d″).
+        let cpp = self.ccp[1] - self.ccp[0];
+        let fpp = 2.0 * (dot(d1, d1) + dot(d, l.d2));
         let dn = 2.0 * cpp * f - cp * fp - 3.0 * c * fpp;
         (n, en, dn)
     }
 
     /// |κ| at u from the f64 values: (estimate, upper bound).
     fn kappa_f64(l: &Local) -> (f64, f64) {
-        let (c, ec) = cross_err(l.d, l.ed, l.d1, l.ed1);
+        let (c, ec) = (l.c, l.ec);
         let (f, ef) = dot_err(l.d, l.ed, l.d, l.ed);
         let est = c.abs() / (3.0 * f * f.sqrt());
         (
@@ -796,22 +827,6 @@ impl Prepared {
                 n = self.recompute(&n);
                 class = classify(&n.g, n.tau);
             }
-            if std::env::var("DBG").is_ok() {
-                eprintln!(
-                    "DBG node [{:e}, {:e}] bits {} fresh {} tau {:e} g {:?} class {}",
-                    n.lo,
-                    n.hi,
-                    n.bits,
-                    n.fresh,
-                    n.tau,
-                    n.g,
-                    match class {
-                        Class::Exclude => "ex".to_string(),
-                        Class::Isolated => "iso".into(),
-                        Class::Undecided { uncertain, noise } => format!("und {uncertain} {noise}"),
-                    }
-                );
-            }
             match class {
                 Class::Exclude => {}
                 Class::Isolated => self.root(&n, best),
@@ -903,18 +918,6 @@ impl Prepared {
     fn recompute(&self, n: &Node) -> Node {
         let (x, y) = (n.lo, n.hi);
         let w = y - x;
-        let mu = self.d.map(abs2);
-        let blossom = |a: f64, b: f64| -> (V2, V2) {
-            let (va, vb) = (1.0 - a, 1.0 - b);
-            let wt = [va * vb, va * b + a * vb, a * b];
-            let mut p = [0.0; 2];
-            let mut e = [0.0; 2];
-            for c in 0..2 {
-                p[c] = self.d[0][c] * wt[0] + self.d[1][c] * wt[1] + self.d[2][c] * wt[2];
-                e[c] = 6.0 * U * (mu[0][c] * wt[0] + mu[1][c] * wt[1] + mu[2][c] * wt[2]);
-            }
-            (p, e)
-        };
         let deriv = |a: f64| -> (V2, V2) {
             let l = self.local(a);
             (
@@ -925,9 +928,9 @@ impl Prepared {
                 ],
             )
         };
-        let (p0, e0) = blossom(x, x);
-        let (p1, e1) = blossom(x, y);
-        let (p2, e2) = blossom(y, y);
+        let (p0, e0) = self.blossom(x, x);
+        let (p1, e1) = self.blossom(x, y);
+        let (p2, e2) = self.blossom(y, y);
         let (q0, eq0) = deriv(x);
         let (q1, eq1) = deriv(y);
         let l = self.local(x);
@@ -991,7 +994,7 @@ impl Prepared {
                 x = snap(0.5 * (lo + hi));
             }
             let l = self.local(x);
-            let (nv, en, dn) = Self::n_direct(&l);
+            let (nv, en, dn) = self.n_direct(&l);
             if nv.abs() <= en {
                 uncertain_at = Some((x, en, dn));
                 break;
@@ -1017,7 +1020,7 @@ impl Prepared {
                 let k0 = (2.0 * en / (dn.abs() * U)).ceil();
                 let k0 = if k0.is_finite() { k0.max(1.0) } else { 1.0 };
                 let certified = |t: f64| {
-                    let (nv, en, _) = Self::n_direct(&self.local(t));
+                    let (nv, en, _) = self.n_direct(&self.local(t));
                     (nv.abs() > en).then_some(nv.signum())
                 };
                 let mut k = [k0, k0];
@@ -1057,42 +1060,88 @@ impl Prepared {
             }
         };
         let l = self.local(u);
-        let loss = self.loss(&l, hi - lo, hi - lo, None);
+        let loss = self.loss(&l, lo, hi, None);
         let floor = best.value - loss;
         let k = self.kappa_at(u, &l, floor);
         best.offer(k + loss, u);
     }
 
-    /// How much |κ| can exceed its value at a point u (f64 values `l`) within distance `r`,
-    /// over an interval of width `w` ∋ u that holds a zero of N (`gmax = None`: |N| ≤ L w) or
-    /// on which |G| ≤ gmax.
-    fn loss(&self, l: &Local, w: f64, r: f64, gmax: Option<f64>) -> f64 {
-        let dn = norm(l.d);
-        let en = norm(l.ed);
-        let dmin = dn - en - self.dp_max * r;
+    /// How much |κ| can exceed its value at u (f64 values `l`) on [lo, hi] ∋ u, if N has a
+    /// zero there (`gmax = None`: |N| ≤ L (hi − lo), L a bound on |N′|) or if |G| ≤ gmax
+    /// there: |κ′| = |N| / (6 f^{5/2}) times the distance from u.
+    fn loss(&self, l: &Local, lo: f64, hi: f64, gmax: Option<f64>) -> f64 {
+        let u = l.u;
+        let r = (u - lo).max(hi - u);
+        let (hull_min, hull_max) = self.speed_bounds(lo, hi);
+        let (dn, en) = (norm(l.d), norm(l.ed));
+        let dmin = (dn - en - self.dp_max * r).max(hull_min);
+        let dmax = (dn + en + self.dp_max * r).min(hull_max);
         if dmin <= 0.0 || !dmin.is_finite() {
             return f64::INFINITY;
         }
         let nmax = match gmax {
             Some(g) => g / 10.0,
             None => {
-                let dmax = dn + en + self.dp_max * r;
                 let (dp, dpp) = (self.dp_max, self.dpp);
-                let (c, cp, cpp) = (dmax * dp, dmax * dpp, dp * dpp);
+                // |c|, |c′|, |c″| from |d| |d′| …, or from the convex hulls of their
+                // Bernstein coefficients (small on nearly straight segments).
+                let sum = |m: &[f64], e: &[f64]| -> f64 { m.iter().chain(e).sum() };
+                let c = (dmax * dp).min(sum(&self.cc_mag, &self.cc_err));
+                let cp = (dmax * dpp).min(sum(&self.ccp_mag, &self.ccp_err));
+                let cpp = (dp * dpp).min(sum(&self.ccp_mag, &self.ccp_err));
                 let (f, fp, fpp) = (dmax * dmax, 2.0 * dmax * dp, 2.0 * (dp * dp + dmax * dpp));
-                (2.0 * cpp * f + cp * fp + 3.0 * c * fpp) * w
+                (2.0 * cpp * f + cp * fp + 3.0 * c * fpp) * (hi - lo)
             }
         };
         let d2 = dmin * dmin;
         nmax * r / (6.0 * d2 * d2 * dmin) * (1.0 + 1e-6)
     }
 
+    /// Bounds on |d| over [lo, hi]: the distance from the origin to the triangle of d's
+    /// control points there (0 if it holds the origin) and their largest norm, widened by
+    /// their error.
+    fn speed_bounds(&self, lo: f64, hi: f64) -> (f64, f64) {
+        let (p0, e0) = self.blossom(lo, lo);
+        let (p1, e1) = self.blossom(lo, hi);
+        let (p2, e2) = self.blossom(hi, hi);
+        let e = norm(e0).max(norm(e1)).max(norm(e2)) * (1.0 + 4.0 * U);
+        let pts = [p0, p1, p2];
+        let max = pts.iter().map(|p| norm(*p)).fold(0.0, f64::max) * (1.0 + 4.0 * U) + e;
+        let side = |a: V2, b: V2| cross([b[0] - a[0], b[1] - a[1]], [-a[0], -a[1]]);
+        let s = [side(p0, p1), side(p1, p2), side(p2, p0)];
+        if s.iter().all(|x| *x >= 0.0) || s.iter().all(|x| *x <= 0.0) {
+            return (0.0, max);
+        }
+        let seg = |a: V2, b: V2| {
+            let ab = [b[0] - a[0], b[1] - a[1]];
+            let t = (-dot(a, ab) / dot(ab, ab)).clamp(0.0, 1.0);
+            let t = if t.is_nan() { 0.0 } else { t };
+            norm([a[0] + t * ab[0], a[1] + t * ab[1]])
+        };
+        let min = seg(p0, p1).min(seg(p1, p2)).min(seg(p2, p0));
+        ((min * (1.0 - 16.0 * U) - e - 4.0 * U * max).max(0.0), max)
+    }
+
+    /// The blossom d(a, b) of d, with a componentwise error bound (6u of the magnitudes): the
+    /// control points of d on [a, b] are d(a, a), d(a, b), d(b, b).
+    fn blossom(&self, a: f64, b: f64) -> (V2, V2) {
+        let (va, vb) = (1.0 - a, 1.0 - b);
+        let wt = [va * vb, va * b + a * vb, a * b];
+        let mut p = [0.0; 2];
+        let mut e = [0.0; 2];
+        for c in 0..2 {
+            let m = self.d.map(|d| d[c].abs());
+            p[c] = self.d[0][c] * wt[0] + self.d[1][c] * wt[1] + self.d[2][c] * wt[2];
+            e[c] = 6.0 * U * (m[0] * wt[0] + m[1] * wt[1] + m[2] * wt[2]);
+        }
+        (p, e)
+    }
+
     /// Offers the bound over a run of undecided intervals [a, b] on which |G| ≤ gmax.
     fn cluster(&self, (a, b, gmax): (f64, f64, f64), best: &mut Best) {
         let u = snap(0.5 * (a + b));
-        let r = (u - a).max(b - u);
         let l = self.local(u);
-        let loss = self.loss(&l, b - a, r, Some(gmax));
+        let loss = self.loss(&l, a, b, Some(gmax));
         let k = self.kappa_at(u, &l, best.value - loss);
         best.offer(k + loss, u);
     }
@@ -1212,59 +1261,6 @@ mod tests {
                 fd = oracle_kappa(b, d);
             }
             best = best.max(fc).max(fd);
-        }
-        best
-    }
-
-    /// The method this module replaced (Spline::max_abs_curvature until issue 14): 33 samples,
-    /// golden refinement of the sampled local maxima to a relative accuracy.
-    fn old_sampled(seg: &CubicBezier, accuracy: f64) -> f64 {
-        const SAMPLES: usize = 32;
-        let k = |u: f64| seg.curvature(u).abs();
-        let vals: Vec<f64> = (0..=SAMPLES)
-            .map(|i| k(i as f64 / SAMPLES as f64))
-            .collect();
-        let mut best = 0.0_f64;
-        for i in 0..=SAMPLES {
-            let left = if i > 0 {
-                vals[i - 1]
-            } else {
-                f64::NEG_INFINITY
-            };
-            let right = if i < SAMPLES {
-                vals[i + 1]
-            } else {
-                f64::NEG_INFINITY
-            };
-            if vals[i] >= left && vals[i] >= right {
-                let (mut a, mut b) = (
-                    i.saturating_sub(1) as f64 / SAMPLES as f64,
-                    (i + 1).min(SAMPLES) as f64 / SAMPLES as f64,
-                );
-                let g = 0.618_033_988_749_894_8;
-                let mut c = b - (b - a) * g;
-                let mut d = a + (b - a) * g;
-                let (mut fc, mut fd) = (k(c), k(d));
-                for _ in 0..200 {
-                    if (fc - fd).abs() <= accuracy * 0.25 * fc.max(fd) || (b - a) < 1e-14 {
-                        break;
-                    }
-                    if fc > fd {
-                        b = d;
-                        d = c;
-                        fd = fc;
-                        c = b - (b - a) * g;
-                        fc = k(c);
-                    } else {
-                        a = c;
-                        c = d;
-                        fc = fd;
-                        d = a + (b - a) * g;
-                        fd = k(d);
-                    }
-                }
-                best = best.max(vals[i]).max(fc.max(fd).max(k(a)).max(k(b)));
-            }
         }
         best
     }
@@ -1439,7 +1435,7 @@ mod tests {
                 }
                 val = w[0];
             }
-            let (n, en, _) = Prepared::n_direct(&p.local(u));
+            let (n, en, _) = p.n_direct(&p.local(u));
             assert!(
                 (val / 10.0 - n).abs() <= 1e-12 * max_abs(&g),
                 "{u}: {val} {n} {en}"
@@ -1448,10 +1444,9 @@ mod tests {
     }
 
     #[test]
-    fn old_sampled_maximum_was_low_on_a_sharp_turn() {
-        // A sharp turn (|κ| ≈ 145 on a unit polygon) whose peak lies between the 32 samples:
-        // the old golden refinement stopped as soon as its two probes, straddling the peak,
-        // agreed to 0.1 %, 2.6 % below the peak (found by a random search of 3000 turns).
+    fn a_sharp_turn_between_the_old_samples() {
+        // A sharp turn (|κ| ≈ 145 on a unit polygon) whose peak lies between 32 samples: the
+        // sampled search this module replaced reported 2.6 % low (`tests/curvature.rs`).
         let b = bez([
             (0.0, 0.0),
             (1.0, 0.0),
@@ -1460,9 +1455,7 @@ mod tests {
         ]);
         let exact = b.max_abs_curvature().value;
         let o = oracle(&b);
-        let old = old_sampled(&b, 1e-3);
         assert!(exact >= o && (exact - o) / o < 1e-12, "{exact} {o}");
-        assert!(old < o * (1.0 - 1e-2), "old {old} vs {o}");
     }
 
     #[test]
@@ -1484,7 +1477,14 @@ mod tests {
             // near-cusps: the cusp of (0,0),(1,1),(0,1),(1,0) opened to min |d| = 10⁻⁶, 10⁻⁴
             [(0.0, 0.0), (1.0, 1.0), (0.0, 1.0), (1.000_004, 0.0)],
             [(0.0, 0.0), (1.0, 1.0), (0.0, 1.0), (1.0004, 0.0)],
-            // a nearly straight one
+            // nearly straight ones (the second: collinear up to the rounding of a rotation,
+            // a speed minimum of 0.03 and |κ| ≤ 4·10⁻¹⁵, found by the proptest below)
+            [
+                (0.0, -0.0),
+                (-0.473_900_052_637_153_35, -0.098_990_445_225_351_04),
+                (0.072_915_614_828_234_42, 0.015_230_952_466_792_895),
+                (-0.693_255_548_239_379_1, -0.144_810_440_499_581_33),
+            ],
             [(0.0, 0.0), (1.0, 1e-9), (2.0, -1e-9), (3.0, 0.0)],
             [(0.0, 0.0), (1.0, 0.0), (1.05, 0.9), (1.1, 1.8)],
         ];
@@ -1605,11 +1605,13 @@ mod tests {
             let p = t.map(|t| (f64::from(t * dir.0), f64::from(t * dir.1)));
             let m = bez(p).max_abs_curvature();
             // Reversal: the speed q(u) along the line changes sign in (0, 1).
-            let d = [t[1] - t[0], t[2] - t[1], t[3] - t[2]].map(f64::from);
-            let q = |u: f64| d[0] * (1.0 - u) * (1.0 - u) + 2.0 * d[1] * u * (1.0 - u) + d[2] * u * u;
-            let signs: Vec<f64> = (1..1000).map(|i| q(f64::from(i) / 1000.0)).filter(|x| *x != 0.0).collect();
-            let reverses = signs.windows(2).any(|w| w[0] * w[1] < 0.0);
-            if d == [0.0; 3] || reverses {
+            // Exactly, in integers: 1000² q(i/1000) at 999 points; two roots of these small
+            // integer quadratics are at least 1/32 apart, so no sign change hides between.
+            let d = [t[1] - t[0], t[2] - t[1], t[3] - t[2]].map(i64::from);
+            let q = |i: i64| d[0] * (1000 - i).pow(2) + 2 * d[1] * i * (1000 - i) + d[2] * i * i;
+            let signs: Vec<i64> = (1..1000).map(q).filter(|x| *x != 0).map(i64::signum).collect();
+            let reverses = signs.windows(2).any(|w| w[0] != w[1]);
+            if d == [0; 3] || reverses {
                 prop_assert_eq!(m.value, f64::INFINITY);
             } else {
                 prop_assert_eq!(m.value, 0.0);
