@@ -41,7 +41,12 @@ fn exact_is_never_below_the_sampled_search_on_the_maze_plans() {
     let (grid, settings) = c2path_suite::maze();
     let planner = Planner::new(grid);
     for (i, &(start, goal)) in settings.iter().enumerate() {
-        for m in [Method::Raw, Method::Reproduce, Method::Safe] {
+        for m in [
+            Method::Raw,
+            Method::Regression,
+            Method::Reproduce,
+            Method::Safe,
+        ] {
             let plan = planner
                 .plan(start, goal, &PlanOptions::default().method(m))
                 .unwrap();

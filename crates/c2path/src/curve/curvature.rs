@@ -8,49 +8,60 @@
 //   κ = c / (3 f^{3/2}),   c = d × d′ (a quadratic),   f = |d|² (a quartic),
 //   κ′ = N / (6 f^{5/2}),  N = 2c′f − 3cf′,
 //
-// where `c′ = d × d″` and `f′ = 2 d·d′`; this N is 2/81 of the N of the brief (B′ = 3d ...) and
-// has degree ≤ 5 (`c′` is linear, `c f′` is quintic). Max |κ| on [0, 1] is at u = 0, u = 1 or
-// a root of N.
+// where `c′ = d × d″` and `f′ = 2 d·d′`: N is 2/81 of (B′×B‴)|B′|² − 3(B′×B″)(B′·B″), of
+// degree ≤ 5 (`c′` is linear, `c f′` quintic). Max |κ| on [0, 1] is at u = 0, u = 1 or a root
+// of N; the ends have closed forms, κ(0) = 2 D₀×D₁ / (3|D₀|³), κ(1) = 2 D₁×D₂ / (3|D₂|³).
 //
 // ## Isolation: Bernstein subdivision (Lane & Riesenfeld 1981; Mourrain & Pavone 2009)
-// N is built in the Bernstein basis of degree 5 on [0, 1] from the control points (no power
-// basis: that is the basis with the smallest condition number for roots in [0, 1], Farouki &
-// Rajan 1987), and its real roots there are isolated by recursive de Casteljau subdivision:
-// an interval whose six coefficients share a sign holds no root (convex hull property), and
-// one whose coefficient sequence has exactly one sign change holds exactly one simple root
-// (Descartes' rule for the Bernstein basis, from variation diminishing). Chosen over Sturm
-// sequences and power-basis Descartes because (1) it needs no leading coefficient, and the
-// degree of N drops for lines, parabolas and symmetric segments; (2) every decision is a sign
-// test of a coefficient whose rounding error is bounded (`tau` below), so an interval is
-// discarded only when N certainly has no root in it: no root is lost to rounding; (3) it
-// allocates nothing (a fixed stack of at most 54 intervals).
+// N is built in the Bernstein basis of degree 5 on [0, 1] from the control points (better
+// conditioned than the power basis for roots in [0, 1], Farouki & Rajan 1987), and its real
+// roots there are isolated by recursive de Casteljau subdivision: an interval whose six
+// coefficients share a sign holds no root (convex hull property), and one whose coefficient
+// sequence has exactly one sign change holds exactly one simple root (Descartes' rule for the
+// Bernstein basis, from variation diminishing). Chosen over Sturm sequences and power-basis
+// Descartes because (1) it needs no leading coefficient, and the degree of N drops for lines,
+// parabolas and symmetric segments; (2) every decision is a sign test of a coefficient whose
+// rounding error is bounded (`tau`), so an interval is discarded only when N certainly has no
+// root in it: no root is lost to rounding; (3) it allocates nothing (a fixed stack of at most
+// 54 intervals). Split points avoid roots of N (½, else ⅜, ⅝, ¼, ¾: a symmetric segment has
+// its extremum at ½) and stay on the 2⁻⁵³ grid, so that interval ends are exact.
 //
 // Near a cusp the coefficients are ill-conditioned: they are O(|D|⁴) while N is O(m |D|³)
 // there (m = min |d|). An interval that the subdivided coefficients cannot decide gets fresh
-// coefficients from the sub-segment on that interval (its control points are blossom values of
-// d, accurate to a few ulps of |D|), which brings the error down to the local scale.
+// coefficients from the sub-segment on that interval, computed from blossoms of d, d′ and d″
+// (each within a few ulps of |D|, no differences of nearly equal local values), which brings
+// the error down to the local scale.
 //
 // ## Polishing
-// Each isolated root is refined on a 2⁻⁵³ grid (so that 1 − u is exact) by safeguarded Newton
-// (Numerical Recipes' rtsafe) on N evaluated directly from d, d′, d″ with a running error
-// bound: a point moves the bracket only when the sign of N there is certain, and the polish
-// ends with a bracket [lo, hi] on whose ends N has certified opposite signs.
+// Each isolated root is refined on the 2⁻⁵³ grid (where 1 − u is exact) by safeguarded Newton
+// (Numerical Recipes' rtsafe) on N evaluated directly, c and c′ from the double-double cross
+// products of the polygon (so that nearly straight segments keep their relative accuracy),
+// f and f′ from d and d′, with a running error bound: a point moves the bracket only when the
+// sign of N there is certain, and the polish ends with a bracket [lo, hi] on whose ends N has
+// certified opposite signs (probing outwards from the noise band of N).
 //
 // ## The bound (why the result is never below the true maximum)
-// * Evaluation: κ at the polished root is bounded above by |c| + err / (3 (f − err)^{3/2}), the
-//   errors from a forward error analysis (Higham, *Accuracy and Stability of Numerical
+// * Evaluation: |κ| at the polished root is bounded above by (|c| + e_c) / (3 (f − e_f)^{3/2}),
+//   the errors from a forward error analysis (Higham, *Accuracy and Stability of Numerical
 //   Algorithms*, ch. 3). When that bound is looser than 10⁻¹² relative (near cusps,
-//   `S/|d| ≳ 10³`, or nearly straight segments), c and f are recomputed in double-double
-//   arithmetic (Joldes, Muller & Popescu 2017, error ≤ 5u² per operation) from the exact
-//   differences `Dᵢ` (TwoSum), which leaves about 10 ulps: the differences of the control points
-//   are exact, so the result does not depend on how far the segment is from the origin.
-// * Location: N has a zero in [lo, hi] (width w), so |N| ≤ L w there (L bounds |N′|) and
-//   κ differs from its value at the polished point by at most L w² / (6 f_min^{5/2}), which
-//   is added. With w ≈ 10⁻¹⁴ this is far below one ulp except at extreme near-cusps.
+//   `|D|/|d| ≳ 10³`), c and f are recomputed in double-double arithmetic (Joldes, Muller &
+//   Popescu 2017, error ≤ 5u² per operation) from the exact differences `Dᵢ` (TwoSum), which
+//   leaves about 10 ulps. The differences are exact, so the accuracy does not depend on how far
+//   the segment is from the origin.
+// * Location: N has a zero in [lo, hi] (width w), so |N| ≤ L w there (L bounds |N′|) and |κ|
+//   exceeds its value at the polished point by at most L w² / (6 f_min^{5/2}), which is added;
+//   f_min is the larger of two lower bounds of |d|² on [lo, hi]: from |d(u)| and a bound on
+//   |d′|, and the distance from the origin to the hull of d's control points there. With
+//   w ≈ 10⁻¹⁴ this is far below one ulp except at extreme near-cusps.
 // * Intervals that cannot be decided down to 2⁻⁵⁰ (multiple roots, noise) are bounded over
-//   their whole width: |κ′| ≤ max|N|/(6 f_min^{5/2}), max|N| from the convex hull of their
+//   their whole width: |κ′| ≤ max|N| / (6 f_min^{5/2}), max|N| from the convex hull of their
 //   coefficients.
-// * A bound whose f_min is not certainly positive means B′ may vanish there: a cusp, +∞.
+// * A bound whose f_min is not certainly positive means that B′ may vanish there: a cusp, +∞.
+//
+// Measured against an independent search (the tests' oracle: 10⁴ samples, golden refinement,
+// zooms at speed minima, double-double κ; 19 000 random segments): never below; relative
+// excess median 2·10⁻¹⁵, ≤ 10⁻¹² on ordinary segments and near-cusps down to min |B′| = 10⁻⁸
+// of the polygon, ≤ 2·10⁻¹¹ on nearly collinear reversals, ≤ 1.4·10⁻⁹ at 10⁻¹⁰…10⁻⁸.
 
 use super::bezier::CubicBezier;
 
@@ -60,8 +71,8 @@ use super::bezier::CubicBezier;
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct CurvatureMax {
-    /// An upper bound of max |κ| over `u ∈ [0, 1]` (1/m), exceeding it by at most ~10⁻¹²
-    /// relative (see [`CubicBezier::max_abs_curvature`]); `+∞` at a cusp.
+    /// An upper bound of max |κ| over `u ∈ [0, 1]` (1/m), above it by ~10⁻¹⁵ relative (at
+    /// most ~10⁻¹², see [`CubicBezier::max_abs_curvature`]); `+∞` at a cusp.
     pub value: f64,
     /// The parameter `u ∈ [0, 1]` at which |κ| reaches `value` (to the accuracy above).
     pub u: f64,
@@ -87,12 +98,13 @@ impl CubicBezier {
     ///
     /// # Returns
     /// `value` is never below the true maximum of |κ| on the segment (the curve of these exact
-    /// control points), and exceeds it by a margin covering the rounding error: a few ulps
-    /// (≈ 10⁻¹⁵ relative) on ordinary segments; at most 10⁻¹² relative when
-    /// min |B′| ≥ 10⁻⁶ max |Pᵢ₊₁ − Pᵢ| (near-cusps) and κ is not cancelled below 10⁻¹² of the
-    /// cross products of the control polygon (nearly straight segments are accurate to
-    /// relative ~10⁻¹⁵ of max |κ| as well, since the cross products are computed in
-    /// double-double); it grows, still an upper bound, for sharper near-cusps.
+    /// control points): it is rounded up by a margin that covers the rounding error of its
+    /// evaluation at the polished root (a forward error bound computed along, so a few ulps
+    /// scaled by the conditioning) and the root's location error. Measured against an
+    /// independent dense search: ~2·10⁻¹⁵ relative above the maximum (median), at most 10⁻¹²
+    /// on ordinary segments and on near-cusps down to min |B′| = 10⁻⁸ max |Pᵢ₊₁ − Pᵢ|, and
+    /// nearly straight segments keep that relative accuracy (their cross products are computed
+    /// in double-double); sharper near-cusps get a looser bound (10⁻⁹ at min |B′| = 10⁻¹⁰).
     ///
     /// * A straight segment (all control points exactly collinear) gives `0` (even with
     ///   coincident control points), unless its parametrisation reverses direction inside
@@ -140,8 +152,9 @@ fn abs2(a: V2) -> V2 {
     [a[0].abs(), a[1].abs()]
 }
 
+/// |a| within 2u (no `hypot`: the vectors here are normalised, |a| ≤ 3).
 fn norm(a: V2) -> f64 {
-    a[0].hypot(a[1])
+    (a[0] * a[0] + a[1] * a[1]).sqrt()
 }
 
 /// Rounds `u ∈ [0, 1]` to the nearest multiple of 2⁻⁵³, where `1 − u` is exact.
@@ -336,7 +349,11 @@ impl Prepared {
             return Err(INFINITE_AT_0);
         }
         // Normalise: the largest component into [1, 2).
-        let mut k = dmax.log2().floor() as i32;
+        let mut k = if dmax >= f64::MIN_POSITIVE {
+            ((dmax.to_bits() >> 52) & 0x7ff) as i32 - 1023
+        } else {
+            dmax.log2().floor() as i32
+        };
         let m = mul_pow2(dmax, -k);
         if m >= 2.0 {
             k += 1;
@@ -380,8 +397,10 @@ impl Prepared {
         let (a, ea) = cross_dd(d[0], dl[0], d[1], dl[1]);
         let (b, eb) = cross_dd(d[0], dl[0], d[2], dl[2]);
         let (c, ec) = cross_dd(d[1], dl[1], d[2], dl[2]);
-        let dp_max = 2.0 * norm(e[0]).max(norm(e[1])) * (1.0 + 8.0 * U);
-        let dpp = 2.0 * norm([e[1][0] - e[0][0], e[1][1] - e[0][1]]) * (1.0 + 8.0 * U);
+        // |d′| ≤ 2 max |Eᵢ| (d′ is linear), |d″| = 2 |E₁ − E₀|; + the rounding of E from the
+        // rounded differences (≤ 2u of |D| < 3).
+        let dp_max = 2.0 * (norm(e[0]).max(norm(e[1])) * (1.0 + 8.0 * U) + 12.0 * U);
+        let dpp = 2.0 * (norm([e[1][0] - e[0][0], e[1][1] - e[0][1]]) * (1.0 + 8.0 * U) + 24.0 * U);
         let up = 1.0 + 8.0 * U;
         let cc = [2.0 * a.hi, b.hi, 2.0 * c.hi];
         let cc_mag = cc.map(|x| x.abs() * up);
@@ -977,8 +996,30 @@ impl Prepared {
         }
     }
 
-    /// Polishes the one root of N in the isolated `n` and offers its bound.
+    /// An upper bound of |κ| on [lo, hi]: the largest |coefficient| of c there (blossoms of
+    /// c, + their error) over 3 (min |d|)³ from the hull of d's control points.
+    fn interval_bound(&self, lo: f64, hi: f64) -> f64 {
+        let (va, vb) = (1.0 - lo, 1.0 - hi);
+        let (cc, cm, ce) = (&self.cc, &self.cc_mag, &self.cc_err);
+        let blossom = |wt: [f64; 3]| {
+            let v = cc[0] * wt[0] + cc[1] * wt[1] + cc[2] * wt[2];
+            let e = 6.0 * U * (cm[0] * wt[0] + cm[1] * wt[1] + cm[2] * wt[2])
+                + (ce[0] * wt[0] + ce[1] * wt[1] + ce[2] * wt[2]);
+            v.abs() + e
+        };
+        let cmax = blossom([va * va, 2.0 * va * lo, lo * lo])
+            .max(blossom([va * vb, va * hi + lo * vb, lo * hi]))
+            .max(blossom([vb * vb, 2.0 * vb * hi, hi * hi]));
+        let (dmin, _) = self.speed_bounds(lo, hi);
+        kappa_up(cmax, dmin * dmin * (1.0 - 4.0 * U))
+    }
+
+    /// Polishes the one root of N in the isolated `n` and offers its bound (unless |κ| on `n`
+    /// cannot exceed the best so far).
     fn root(&self, n: &Node, best: &mut Best) {
+        if self.interval_bound(n.lo, n.hi) <= best.value {
+            return;
+        }
         let s_lo = n.g[0].signum();
         let (mut lo, mut hi) = (n.lo, n.hi);
         // Regula falsi start.
@@ -1073,9 +1114,9 @@ impl Prepared {
         let u = l.u;
         let r = (u - lo).max(hi - u);
         let (hull_min, hull_max) = self.speed_bounds(lo, hi);
-        let (dn, en) = (norm(l.d), norm(l.ed));
-        let dmin = (dn - en - self.dp_max * r).max(hull_min);
-        let dmax = (dn + en + self.dp_max * r).min(hull_max);
+        let (dn, en) = (norm(l.d), norm(l.ed) * (1.0 + 4.0 * U));
+        let dmin = (dn * (1.0 - 4.0 * U) - en - self.dp_max * r).max(hull_min);
+        let dmax = (dn * (1.0 + 4.0 * U) + en + self.dp_max * r).min(hull_max);
         if dmin <= 0.0 || !dmin.is_finite() {
             return f64::INFINITY;
         }
@@ -1104,9 +1145,9 @@ impl Prepared {
         let (p0, e0) = self.blossom(lo, lo);
         let (p1, e1) = self.blossom(lo, hi);
         let (p2, e2) = self.blossom(hi, hi);
-        let e = norm(e0).max(norm(e1)).max(norm(e2)) * (1.0 + 4.0 * U);
+        let e = norm(e0).max(norm(e1)).max(norm(e2)) * (1.0 + 6.0 * U);
         let pts = [p0, p1, p2];
-        let max = pts.iter().map(|p| norm(*p)).fold(0.0, f64::max) * (1.0 + 4.0 * U) + e;
+        let max = pts.iter().map(|p| norm(*p)).fold(0.0, f64::max) * (1.0 + 6.0 * U) + e;
         let side = |a: V2, b: V2| cross([b[0] - a[0], b[1] - a[1]], [-a[0], -a[1]]);
         let s = [side(p0, p1), side(p1, p2), side(p2, p0)];
         if s.iter().all(|x| *x >= 0.0) || s.iter().all(|x| *x <= 0.0) {
@@ -1139,6 +1180,9 @@ impl Prepared {
 
     /// Offers the bound over a run of undecided intervals [a, b] on which |G| ≤ gmax.
     fn cluster(&self, (a, b, gmax): (f64, f64, f64), best: &mut Best) {
+        if self.interval_bound(a, b) <= best.value {
+            return;
+        }
         let u = snap(0.5 * (a + b));
         let l = self.local(u);
         let loss = self.loss(&l, a, b, Some(gmax));
@@ -1217,24 +1261,58 @@ mod tests {
         if k.is_nan() { f64::INFINITY } else { k }
     }
 
+    /// |B′(u)|² (f64, from the control points; only to locate speed minima).
+    fn speed2(b: &CubicBezier, u: f64) -> f64 {
+        b.deriv(u).norm_squared()
+    }
+
     /// max |κ|: 10⁴ samples, then golden-section search around every sampled local maximum
-    /// (and the ends) down to 10⁻¹⁷ in u. Independent of the module: no N, no roots.
+    /// (and the ends) down to 10⁻¹⁷ in u; and, since the spike of a near-cusp can be narrower
+    /// than the samples and sit beside an inflection (no unimodal bracket), a zoom at every
+    /// sampled local minimum of |B′|: golden search for the minimum, then 2000 samples over
+    /// ±8 peak widths (|B′|/|B″|) and a golden search around the best. Independent of the
+    /// module: no N, no roots.
     fn oracle(b: &CubicBezier) -> f64 {
         const N: usize = 10_000;
-        let k: Vec<f64> = (0..=N)
-            .map(|i| oracle_kappa(b, i as f64 / N as f64))
-            .collect();
+        let at = |i: usize| i as f64 / N as f64;
+        let k: Vec<f64> = (0..=N).map(|i| oracle_kappa(b, at(i))).collect();
+        let sp: Vec<f64> = (0..=N).map(|i| speed2(b, at(i))).collect();
         let mut best = k[0].max(k[N]);
         for i in 0..=N {
+            let (lo, hi) = (at(i.saturating_sub(1)), at((i + 1).min(N)));
             let l = if i > 0 { k[i - 1] } else { -1.0 };
             let r = if i < N { k[i + 1] } else { -1.0 };
             if k[i] >= l && k[i] >= r {
-                let lo = i.saturating_sub(1) as f64 / N as f64;
-                let hi = (i + 1).min(N) as f64 / N as f64;
                 best = best.max(golden(b, lo, hi));
+            }
+            let l = if i > 0 { sp[i - 1] } else { f64::INFINITY };
+            let r = if i < N { sp[i + 1] } else { f64::INFINITY };
+            if sp[i] <= l && sp[i] <= r {
+                best = best.max(zoom(b, lo, hi));
             }
         }
         best
+    }
+
+    fn zoom(b: &CubicBezier, mut lo: f64, mut hi: f64) -> f64 {
+        let (a, z) = (lo, hi);
+        for _ in 0..200 {
+            let (m1, m2) = (lo + (hi - lo) / 3.0, hi - (hi - lo) / 3.0);
+            if speed2(b, m1) < speed2(b, m2) {
+                hi = m2;
+            } else {
+                lo = m1;
+            }
+        }
+        let um = 0.5 * (lo + hi);
+        let h = 8.0 * speed2(b, um).sqrt() / b.deriv2(um).norm().max(1e-300);
+        let (s0, s1) = ((um - h).max(a), (um + h).min(z));
+        const M: usize = 2000;
+        let pt = |j: usize| s0 + (s1 - s0) * j as f64 / M as f64;
+        let (j, _) = (0..=M)
+            .map(|j| (j, oracle_kappa(b, pt(j))))
+            .fold((0, -1.0), |m, x| if x.1 > m.1 { x } else { m });
+        golden(b, pt(j.saturating_sub(1)), pt((j + 1).min(M)))
     }
 
     fn golden(b: &CubicBezier, mut lo: f64, mut hi: f64) -> f64 {
@@ -1526,12 +1604,12 @@ mod tests {
     }
 
     /// A near-cusp: d(u) = (u − u₀) g + m n + (u − u₀)² h with |g| = 1 and n ⊥ g: min |B′|
-    /// ≈ 3m of a unit-size polygon, m ∈ [10⁻⁶, 10⁻¹].
+    /// ≈ 3m of a unit-size polygon, m ∈ [10⁻⁸, 10⁻¹].
     fn near_cusp() -> impl Strategy<Value = CubicBezier> {
         (
             0.05..0.95_f64,
             0.0..std::f64::consts::TAU,
-            -6.0..-1.0_f64,
+            -8.0..-1.0_f64,
             (coord(), coord()),
             -6..=3_i32,
         )
