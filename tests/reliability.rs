@@ -162,13 +162,12 @@ fn bad_option_values_are_named() {
     let p = room();
     let d = PlanOptions::default;
     type Set = fn(PlanOptions, f64) -> PlanOptions;
-    let setters: [(Set, &str); 6] = [
+    let setters: [(Set, &str); 5] = [
         (|o, v| o.with_robot_radius(v), "robot radius"),
         (|o, v| o.with_cell_size(v), "cell size"),
         (|o, v| o.with_spacing(v), "spacing"),
         (|o, v| o.with_sample_step(v), "sample step"),
         (|o, v| o.with_accuracy(v), "accuracy"),
-        (|o, v| o.with_curvature_accuracy(v), "curvature accuracy"),
     ];
     for (set, name) in setters {
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 0.0, -0.0, -1.0] {
@@ -889,7 +888,7 @@ fn collinear_turn_back_and_opposite_headings_are_valid_c2_curves() {
         assert_c2(&s, &anchors, sh, gh);
         let t = ArcLengthTable::new(&s, 1e-9).unwrap();
         assert!(t.total_length() >= (anchors[anchors.len() - 1] - anchors[0]).norm());
-        let k = s.max_abs_curvature(1e-3);
+        let k = s.max_abs_curvature();
         assert!(!k.is_nan());
         for smp in sample(&s, &t, t.total_length() / 50.0).unwrap() {
             assert!(smp.x.is_finite() && smp.y.is_finite() && !smp.curvature.is_nan());
@@ -1019,7 +1018,7 @@ proptest! {
         match Spline::fit(&anchors, sh, gh) {
             Ok(s) => {
                 prop_assert!(s.segments().iter().all(|b| b.is_finite()));
-                let _ = s.max_abs_curvature(acc);
+                prop_assert!(!s.max_abs_curvature().is_nan());
                 if let Ok(t) = ArcLengthTable::new(&s, acc) {
                     let _ = equidistant_points(&t, step);
                     let _ = sample(&s, &t, step);

@@ -32,7 +32,6 @@ struct Input {
     spacing: Option<Num>,
     sample_step: Num,
     accuracy: Option<Num>,
-    curvature_accuracy: Option<Num>,
     method: u8,
     search: u8,
 }
@@ -83,9 +82,6 @@ fuzz_target!(|input: Input| {
         .with_search(SearchAlgorithm::ALL[usize::from(input.search) % SearchAlgorithm::ALL.len()]);
     if let Some(a) = input.accuracy {
         options = options.with_accuracy(a.get(|v| 10f64.powi(-(v as i32 % 14))));
-    }
-    if let Some(a) = input.curvature_accuracy {
-        options = options.with_curvature_accuracy(a.get(|v| 10f64.powi(-(v as i32 % 10))));
     }
     let Ok(plan) = Planner::new(grid).plan(start, goal, &options) else {
         return;

@@ -4,7 +4,7 @@
 use nalgebra::Point2;
 
 use crate::clearance::ClearanceOptions;
-use crate::curve::{DEFAULT_ACCURACY, DEFAULT_CURVATURE_ACCURACY};
+use crate::curve::DEFAULT_ACCURACY;
 use crate::error::{End, Error, Result, finite, positive};
 use crate::plan::DEFAULT_MAX_REFINEMENTS;
 use crate::profile::ProfileOptions;
@@ -75,7 +75,6 @@ impl From<Pose> for [f64; 3] {
 /// | `clearance` | [`ClearanceOptions::default`] | settings of the certified check |
 /// | `sample_step` | 0.01 m | arc-length step of the output samples |
 /// | `accuracy` | [`DEFAULT_ACCURACY`] | arc-length table accuracy (m) |
-/// | `curvature_accuracy` | [`DEFAULT_CURVATURE_ACCURACY`] | relative accuracy of max \|κ\| |
 /// | `profile` | [`ProfileOptions::default`] | the robot's limits for the speed profile |
 ///
 /// Setters are `with_*` and consume the options (`PlanOptions::default().with_robot_radius(0.3)`);
@@ -93,7 +92,6 @@ pub struct PlanOptions {
     search: SearchAlgorithm,
     sample_step: f64,
     accuracy: f64,
-    curvature_accuracy: f64,
     safety_margin: Option<f64>,
     max_refinements: usize,
     clearance: ClearanceOptions,
@@ -110,7 +108,6 @@ impl Default for PlanOptions {
             search: SearchAlgorithm::AStar,
             sample_step: 0.01,
             accuracy: DEFAULT_ACCURACY,
-            curvature_accuracy: DEFAULT_CURVATURE_ACCURACY,
             safety_margin: None,
             max_refinements: DEFAULT_MAX_REFINEMENTS,
             clearance: ClearanceOptions::default(),
@@ -159,12 +156,6 @@ impl PlanOptions {
     /// Sets the arc-length accuracy (m).
     pub fn with_accuracy(mut self, a: f64) -> Self {
         self.accuracy = a;
-        self
-    }
-
-    /// Sets the relative accuracy of the max |κ| search.
-    pub fn with_curvature_accuracy(mut self, a: f64) -> Self {
-        self.curvature_accuracy = a;
         self
     }
 
@@ -228,11 +219,6 @@ impl PlanOptions {
         self.accuracy
     }
 
-    /// The relative accuracy of the max |κ| search.
-    pub fn curvature_accuracy(&self) -> f64 {
-        self.curvature_accuracy
-    }
-
     /// The effective safety margin δ of the safe method (m): as set, or ¼ of the robot radius.
     pub fn safety_margin(&self) -> f64 {
         self.safety_margin
@@ -265,7 +251,6 @@ impl PlanOptions {
         positive("spacing", self.spacing())?;
         positive("sample step", self.sample_step)?;
         positive("accuracy", self.accuracy)?;
-        positive("curvature accuracy", self.curvature_accuracy)?;
         if let Some(delta) = self.safety_margin {
             finite("safety margin", delta)?;
             if delta < 0.0 || delta > self.robot_radius {

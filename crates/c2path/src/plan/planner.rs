@@ -188,7 +188,7 @@ impl Planner {
             search,
             waypoints,
             anchors: spline.anchors(),
-            max_abs_curvature: spline.max_abs_curvature(options.curvature_accuracy()),
+            max_abs_curvature: spline.max_abs_curvature(),
             length: table.total_length(),
             spline,
             samples,
