@@ -5,6 +5,7 @@ mod options;
 mod planner;
 mod report;
 mod safe;
+mod taut;
 
 pub use options::{PlanOptions, Pose};
 pub use planner::{LATTICE_CACHE, Planner, plan};

@@ -1,0 +1,272 @@
+//! The taut front end of the safe method: the lattice path pulled tight (string pulling in
+//! the robot's configuration space) around the obstacles grown by the robot radius and the
+//! safety margin.
+//!
+//! A lattice path is a staircase of window positions; the shortest collision-free path is a
+//! chain of straight segments tangent to the grown obstacles, joined by arcs around their
+//! convex corners. Three steps pull one towards the other, each keeping every segment of the
+//! polyline at distance ≥ ρ (the clearance asked for) from every obstacle, so the result is
+//! as feasible as the lattice path it started from:
+//!
+//! 1. **Shortcuts.** From each kept vertex, the farthest later waypoint visible along a
+//!    segment clear at ρ (a galloping search) — the regression search of the paper's
+//!    comparison, but at the clearance ρ and in O(n log n) segment tests.
+//! 2. **Sliding.** Each vertex moves towards the chord of its neighbours as far as both of
+//!    its segments stay clear (bisection), or goes when the chord itself is clear; a vertex
+//!    ends pressed against the corner it turns around.
+//! 3. **Rounding.** A vertex that turns by more than [`SPLIT_ANGLE`] gets two more on its
+//!    segments, and all slide again: after a few rounds the polyline hugs each corner's
+//!    circle of radius ρ, within ρ(1 − cos(θ/2)) for a turn θ per vertex.
+//!
+//! The result is locally shortest in the lattice path's homotopy class up to those
+//! tolerances: the geodesic itself when that class is the shortest one.
+
+use nalgebra::Point2;
+
+use crate::clearance::Obstacles;
+use crate::curve::DUPLICATE_TOLERANCE;
+
+/// A vertex turning by more than this (rad) is split in the rounding step: 15°, which
+/// leaves the polygon within 0.9 % of ρ of the corner's circle.
+const SPLIT_ANGLE: f64 = 15.0 * std::f64::consts::PI / 180.0;
+
+/// Rounding rounds: each halves the turn per vertex (90° → 11°).
+const ROUNDS: usize = 3;
+
+/// Sliding passes over the polyline per round.
+const PASSES: usize = 3;
+
+/// Bisection steps of one slide: the vertex is placed to 2⁻⁸ of its way to the chord.
+const BISECTIONS: usize = 8;
+
+/// The polyline clearance test: each point's required clearance is ρ unless the point is
+/// itself closer (the start or the goal may be nearer a wall than ρ; a segment from it can
+/// clear no more than it does).
+struct Clear<'a> {
+    obstacles: &'a Obstacles,
+    rho: f64,
+}
+
+impl Clear<'_> {
+    /// The clearance required at `p`: ρ, or less where `p` itself has less.
+    fn need(&self, p: Point2<f64>) -> f64 {
+        self.rho.min(self.obstacles.distance(p))
+    }
+
+    /// True if the segment `ab` keeps the required clearance of its ends.
+    fn segment(&self, a: (Point2<f64>, f64), b: (Point2<f64>, f64)) -> bool {
+        let need = a.1.min(b.1);
+        need > 0.0 && matches!(self.obstacles.segment_clear(a.0, b.0, need), Ok(true))
+    }
+}
+
+/// The lattice path `waypoints` (start, lattice positions, goal) pulled taut at clearance
+/// `rho`; see the module docs. The first and last points stay the start and the goal; no
+/// two consecutive points coincide.
+pub(super) fn pull(waypoints: &[Point2<f64>], obstacles: &Obstacles, rho: f64) -> Vec<Point2<f64>> {
+    let clear = Clear { obstacles, rho };
+    let mut pts: Vec<(Point2<f64>, f64)> = waypoints.iter().map(|&p| (p, clear.need(p))).collect();
+    pts.dedup_by(|b, a| (b.0 - a.0).norm() <= DUPLICATE_TOLERANCE);
+    if pts.len() <= 2 {
+        return pts.into_iter().map(|p| p.0).collect();
+    }
+    let mut path = shortcut(&pts, &clear);
+    let mut fresh = vec![false; path.len()];
+    for round in 0..=ROUNDS {
+        if round > 0 {
+            match split(&path, &clear) {
+                Some((p, f)) => (path, fresh) = (p, f),
+                None => break,
+            }
+            // The split vertices first, towards their new neighbours' chord; only then may
+            // the new neighbours go.
+            slide(&mut path, &mut fresh, &clear);
+            fresh.fill(false);
+        }
+        for _ in 0..PASSES {
+            if !slide(&mut path, &mut fresh, &clear) {
+                break;
+            }
+        }
+    }
+    path.into_iter().map(|p| p.0).collect()
+}
+
+/// Step 1: from each kept point, the farthest later point reachable by a clear segment
+/// found by galloping (2, 4, 8, … ahead, then bisection between the last clear and the first
+/// blocked). A lattice step is always kept, clear or not, so the result is never less
+/// feasible than the lattice path.
+fn shortcut(pts: &[(Point2<f64>, f64)], clear: &Clear) -> Vec<(Point2<f64>, f64)> {
+    let n = pts.len();
+    let mut out = vec![pts[0]];
+    let mut i = 0;
+    while i + 1 < n {
+        let mut good = i + 1;
+        let mut step = 2;
+        let mut bad = n;
+        while i + step < n {
+            if clear.segment(pts[i], pts[i + step]) {
+                good = i + step;
+                step *= 2;
+            } else {
+                bad = i + step;
+                break;
+            }
+        }
+        if bad == n && good < n - 1 && clear.segment(pts[i], pts[n - 1]) {
+            good = n - 1;
+        } else {
+            let mut hi = bad.min(n);
+            while hi - good > 1 {
+                let mid = (good + hi) / 2;
+                if clear.segment(pts[i], pts[mid]) {
+                    good = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+        }
+        out.push(pts[good]);
+        i = good;
+    }
+    out
+}
+
+/// Step 2, one pass: every interior vertex that is not `fresh` goes if its neighbours see
+/// each other, else it slides towards the nearest point of their chord as far as its
+/// segments stay clear. Returns whether anything moved by more than a micrometre.
+fn slide(path: &mut Vec<(Point2<f64>, f64)>, fresh: &mut Vec<bool>, clear: &Clear) -> bool {
+    let mut moved = false;
+    let mut i = 1;
+    while i + 1 < path.len() {
+        if fresh[i] {
+            i += 1;
+            continue;
+        }
+        let (a, v, b) = (path[i - 1], path[i], path[i + 1]);
+        if clear.segment(a, b) {
+            path.remove(i);
+            fresh.remove(i);
+            moved = true;
+            continue;
+        }
+        let ab = b.0 - a.0;
+        let t = ((v.0 - a.0).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0);
+        let target = a.0 + ab * t;
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..BISECTIONS {
+            let mid = 0.5 * (lo + hi);
+            let p = v.0 + (target - v.0) * mid;
+            let q = (p, clear.need(p));
+            if clear.segment(a, q) && clear.segment(q, b) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        if lo > 0.0 {
+            let p = v.0 + (target - v.0) * lo;
+            moved |= (p - v.0).norm() > 1e-6;
+            path[i] = (p, clear.need(p));
+        }
+        i += 1;
+    }
+    // A vertex may have slid onto its neighbour: drop it (and its flag) like a cleared one.
+    let mut k = 1;
+    while k < path.len() {
+        if (path[k].0 - path[k - 1].0).norm() <= DUPLICATE_TOLERANCE {
+            let drop = if k + 1 == path.len() { k - 1 } else { k };
+            path.remove(drop);
+            fresh.remove(drop);
+        } else {
+            k += 1;
+        }
+    }
+    moved
+}
+
+/// Step 3 (the new points marked fresh): gives every vertex turning by more than [`SPLIT_ANGLE`] two neighbours on its
+/// segments, a quarter of the shorter segment away (at most ρ): the polyline is unchanged
+/// (so still clear), and the next slides round the corner with three vertices instead of
+/// one. Returns whether any vertex was split.
+fn split(path: &[(Point2<f64>, f64)], clear: &Clear) -> Option<(Vec<(Point2<f64>, f64)>, Vec<bool>)> {
+    let mut out = Vec::with_capacity(3 * path.len());
+    let mut fresh = Vec::with_capacity(3 * path.len());
+    out.push(path[0]);
+    fresh.push(false);
+    let mut any = false;
+    for w in path.windows(3) {
+        let (a, v, b) = (w[0].0, w[1].0, w[2].0);
+        let (u, t) = (v - a, b - v);
+        let turn = u.perp(&t).atan2(u.dot(&t)).abs();
+        if turn <= SPLIT_ANGLE {
+            out.push(w[1]);
+            fresh.push(false);
+            continue;
+        }
+        let d = (0.25 * u.norm().min(t.norm())).min(clear.rho);
+        let p = v - u.normalize() * d;
+        let q = v + t.normalize() * d;
+        out.extend([(p, clear.need(p)), w[1], (q, clear.need(q))]);
+        fresh.extend([true, false, true]);
+        any = true;
+    }
+    out.push(path[path.len() - 1]);
+    fresh.push(false);
+    any.then_some((out, fresh))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::map::{Occupancy, OccupancyGrid};
+
+    fn length(p: &[Point2<f64>]) -> f64 {
+        p.windows(2).map(|w| (w[1] - w[0]).norm()).sum()
+    }
+
+    /// Around one square obstacle between start and goal, the taut path is the closed-form
+    /// geodesic (tangent, arc of radius ρ, tangent) up to the polygon's tolerance, and it
+    /// stays clear.
+    #[test]
+    fn one_square_is_wrapped_by_its_circles() {
+        // 4 m × 2 m at 0.05 m; a 0.4 m square centred at (2, 1).
+        let mut g = OccupancyGrid::filled(80, 40, 0.05, Point2::origin(), Occupancy::Free).unwrap();
+        for iy in 16..24 {
+            for ix in 36..44 {
+                g.set(ix, iy, Occupancy::Occupied);
+            }
+        }
+        let obstacles = Obstacles::new(&g);
+        let rho: f64 = 0.25;
+        // A staircase around the top of the square: up, across, down.
+        let w = [
+            Point2::new(0.5, 1.0),
+            Point2::new(1.0, 1.5),
+            Point2::new(2.0, 1.6),
+            Point2::new(3.0, 1.5),
+            Point2::new(3.5, 1.0),
+        ];
+        let taut = pull(&w, &obstacles, rho);
+        assert_eq!(taut.first(), w.first());
+        assert_eq!(taut.last(), w.last());
+        for s in taut.windows(2) {
+            let d = obstacles.segment_distance(s[0], s[1]);
+            assert!(d >= rho - 1e-9, "{d} {s:?} in {taut:?}");
+        }
+        // Closed form: from (0.5, 1) to the circle of radius ρ around the corner (1.8, 1.2),
+        // along the top edge (offset ρ) to the corner (2.2, 1.2), down to (3.5, 1).
+        let (a, c) = (Point2::new(0.5_f64, 1.0), Point2::new(1.8_f64, 1.2));
+        let d = (c - a).norm();
+        let tangent = (d * d - rho * rho).sqrt();
+        // The tangent point is α = acos(ρ/d) from the direction c → a, towards the top; the
+        // arc runs from there to the top of the circle (π/2).
+        let alpha = (rho / d).acos();
+        let to_a = (a - c).y.atan2((a - c).x).rem_euclid(std::f64::consts::TAU);
+        let arc = to_a - alpha - std::f64::consts::FRAC_PI_2;
+        let geodesic = 2.0 * (tangent + rho * arc) + 0.4;
+        let got = length(&taut);
+        assert!(got >= geodesic - 1e-6, "{got} < {geodesic}");
+        assert!(got <= geodesic + 0.01 * rho, "{got} vs {geodesic}: {taut:?}");
+    }
+}
