@@ -113,6 +113,15 @@ pub enum Error {
     /// A smoothing method name that is not known.
     #[error("unknown method `{0}` (expected one of: {1})")]
     UnknownMethod(String, &'static str),
+    /// A computation needed more work than its budget allows (it stopped instead of
+    /// answering: a budget is never a reason for a wrong answer).
+    #[error("{task} needs more than its budget of {budget} work units")]
+    BudgetExceeded {
+        /// What ran out.
+        task: &'static str,
+        /// The budget.
+        budget: usize,
+    },
     /// The anchors given to the spline fit are unusable.
     #[error("bad anchors: {reason}")]
     BadAnchors {

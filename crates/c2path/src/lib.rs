@@ -30,6 +30,7 @@
 mod clearance;
 mod curve;
 mod error;
+mod geodesic;
 mod map;
 mod plan;
 mod profile;
@@ -46,6 +47,10 @@ pub use curve::{
     Spline, curve_metrics, heading_vector, segment_length,
 };
 pub use error::{End, Error, Result};
+pub use geodesic::{
+    DEFAULT_MAX_WORK, Geodesic, GeodesicArc, GeodesicOptions, GeodesicStats, MIN_GEODESIC_RADIUS,
+    geodesic,
+};
 pub use map::{
     MAX_FILE_BYTES, MAX_IMAGE_SIDE, MAX_MAP_CELLS, Occupancy, OccupancyGrid, Scenario, Thresholds,
     decode_image, load_image, load_movingai_map, load_scenarios, movingai_cell, parse_movingai_map,

@@ -1,0 +1,431 @@
+//! Measurement: the geodesic, the shortest collision-free path of the robot disk (issue 13).
+//!
+//! The **geodesic** from start to goal is the shortest path of the disk's centre along which
+//! the disk of radius r stays clear of every blocked cell and of the map's outside, ignoring
+//! headings and curvature. No collision-free path is shorter, so a planner's length divided
+//! by it measures how much the planner gives away.
+//!
+//! # Method: the tangent graph
+//! The configuration-space obstacles are the blocked cells grown by r (rounded squares) and
+//! the outside of the map shrunk by r. A shortest path among them is taut: straight segments
+//! tangent to the circles of radius r around the **convex corners** of the blocked region
+//! (lattice points with one of their four cells blocked) and arcs of those circles, each arc
+//! within the circle's free part (see `arcs.rs`). This is the visibility graph of
+//! Lozano-Pérez & Wesley (1979) for curved obstacles, the *tangent graph* of Liu & Arimoto
+//! (1992, "Path planning using a tangent graph for mobile robots among polygonal and curved
+//! obstacles", IJRR 11(4)); with equal radii each pair of circles has two outer and two inner
+//! tangents, and the start and goal two tangents to each circle (`tangent.rs`). A\* with the
+//! straight-line heuristic searches it, making and testing each tangent only when its arc is
+//! first expanded (`search.rs`); the visibility test is [`Obstacles::segment_clear`], exact
+//! up to rounding.
+//!
+//! # Accuracy
+//! The search is exact: the reported length is the length of the shortest tangent path,
+//! computed in closed form. What it is exact *for* is set by the touching tolerance
+//! δ = [`TOUCH_TOLERANCE`] (10⁻⁹ m): write ℓ(ρ) for the length of the shortest path along
+//! which every point of the centre line is at distance ≥ ρ from the obstacles. The circles
+//! have radius r − δ and the tests accept distances ≥ r − 2δ, so
+//!
+//! * `length ≤ ℓ(r − δ) ≤ ℓ(r)`: a **certified lower bound** of every path that the
+//!   project's clearance check calls collision-free (those keep distance ≥ r − δ), because
+//!   every such path can be pulled taut into a path of the graph;
+//! * `length ≥ ℓ(r − 2δ)`: the reported path itself keeps distance ≥ r − 2δ;
+//! * `ℓ(r) ≤ length + error_bound` with `error_bound = 2δ (Θ + 1)` plus rounding, where Θ is
+//!   the path's total turning (its arcs' angles): a taut path's length grows with the radius
+//!   at the rate Θ (dℓ/dρ = Θ, the envelope theorem). This needs the passages the path uses
+//!   to be more than 2δ wider than the robot: one within 2δ of exactly 2r counts as passable.
+
+mod arcs;
+mod index;
+mod search;
+mod sight;
+mod tangent;
+
+use nalgebra::{Point2, Vector2};
+
+use crate::clearance::{Obstacles, TOUCH_TOLERANCE};
+use crate::error::{End, Error, Result, finite, positive};
+use crate::map::OccupancyGrid;
+use crate::plan::Planner;
+
+use index::Buckets;
+use search::{Counters, Graph};
+use tangent::Turn;
+
+/// Default work budget of one geodesic: 2·10⁹ units (see [`GeodesicOptions::max_work`]),
+/// about a minute on one core; the project's maps need at most ~10⁸.
+pub const DEFAULT_MAX_WORK: usize = 2_000_000_000;
+
+/// The smallest robot radius a geodesic accepts: 1 µm (the circles have radius r − 10⁻⁹ m).
+pub const MIN_GEODESIC_RADIUS: f64 = 1e-6;
+
+/// Settings of [`geodesic`].
+///
+/// Private fields with consuming setters; `Default` gives [`DEFAULT_MAX_WORK`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct GeodesicOptions {
+    max_work: usize,
+}
+
+impl Default for GeodesicOptions {
+    fn default() -> Self {
+        GeodesicOptions {
+            max_work: DEFAULT_MAX_WORK,
+        }
+    }
+}
+
+impl GeodesicOptions {
+    /// The defaults; same as [`GeodesicOptions::default`].
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The most work (≥ 1) one geodesic may do, in units of about 10 ns: a map cell (the
+    /// distance transform), an obstacle rectangle near a corner, a corner examined as a
+    /// tangent's target, a grid cell walked by the quick visibility test and a search state
+    /// count one unit each, an exact visibility test 16. Past it [`geodesic`] fails with
+    /// [`Error::BudgetExceeded`] instead of answering.
+    pub fn max_work(mut self, units: usize) -> Self {
+        self.max_work = units;
+        self
+    }
+
+    /// The work budget.
+    pub fn get_max_work(&self) -> usize {
+        self.max_work
+    }
+
+    fn validate(&self) -> Result<()> {
+        positive("max work", self.max_work as f64).map(|_| ())
+    }
+}
+
+/// One arc of a [`Geodesic`]: the path turns around a convex corner of the obstacles.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct GeodesicArc {
+    /// The arc joins `path[from]` to `path[from + 1]`.
+    pub from: usize,
+    /// The corner it turns around.
+    pub centre: Point2<f64>,
+    /// Its radius (m): the robot radius less [`TOUCH_TOLERANCE`].
+    pub radius: f64,
+    /// The angle (rad) of `path[from]` seen from the centre.
+    pub start_angle: f64,
+    /// The signed angle (rad) it sweeps: positive counter-clockwise.
+    pub sweep: f64,
+}
+
+/// What one geodesic cost.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct GeodesicStats {
+    /// Convex corners of the blocked region.
+    pub corners: usize,
+    /// Their free arcs: the nodes of the tangent graph.
+    pub nodes: usize,
+    /// A\* expansions.
+    pub expanded: usize,
+    /// Tangents computed (candidate edges).
+    pub candidates: usize,
+    /// Tangents tested for visibility.
+    pub visibility_tests: usize,
+    /// Of those, the ones the grid walk could not reject, tested exactly
+    /// ([`Obstacles::segment_clear`]).
+    pub exact_tests: usize,
+    /// Visible tangents made: the edges of the graph that the search saw.
+    pub edges: usize,
+    /// Work units spent (see [`GeodesicOptions::max_work`]).
+    pub work: usize,
+}
+
+/// The geodesic from start to goal; see [`geodesic`].
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Geodesic {
+    /// Its length (m): a lower bound of every collision-free path's length.
+    pub length: f64,
+    /// `length ≤ ℓ(r) ≤ length + error_bound` (m), ℓ(r) the true geodesic (see the module
+    /// documentation for the one degenerate exception).
+    pub error_bound: f64,
+    /// The robot radius (m) it is for.
+    pub robot_radius: f64,
+    /// The path's vertices: the start, the ends of each arc (one point for an arc of zero
+    /// sweep), the goal. Consecutive vertices are joined by a straight segment unless an arc of
+    /// `arcs` starts at the first.
+    pub path: Vec<Point2<f64>>,
+    /// The arcs, in order along the path.
+    pub arcs: Vec<GeodesicArc>,
+    /// The total turning Θ (rad): the sum of the arcs' |sweep|.
+    pub turning: f64,
+    /// Work counters.
+    pub stats: GeodesicStats,
+}
+
+impl Geodesic {
+    /// The path as a polyline, each arc replaced by chords that deviate from it by at most
+    /// `max_deviation` (m, > 0; clamped below at 10⁻¹² of the radius).
+    pub fn polyline(&self, max_deviation: f64) -> Vec<Point2<f64>> {
+        let mut out = Vec::with_capacity(self.path.len());
+        let mut arcs = self.arcs.iter().peekable();
+        for (i, p) in self.path.iter().enumerate() {
+            out.push(*p);
+            if let Some(a) = arcs.next_if(|a| a.from == i) {
+                // a chord of angle φ deviates r (1 − cos φ/2) from its arc
+                let ratio = (max_deviation / a.radius).clamp(1e-12, 1.0);
+                let step = 2.0 * (1.0 - ratio).acos();
+                let pieces = (a.sweep.abs() / step).ceil().clamp(1.0, 1e6) as usize;
+                for k in 1..pieces {
+                    let t = a.start_angle + a.sweep * k as f64 / pieces as f64;
+                    out.push(a.centre + Vector2::new(t.cos(), t.sin()) * a.radius);
+                }
+            }
+        }
+        out
+    }
+}
+
+/// The work budget of one geodesic.
+#[derive(Debug)]
+pub(crate) struct Work {
+    used: usize,
+    limit: usize,
+}
+
+impl Work {
+    /// Spends `units`, or fails when the budget is exceeded.
+    pub(crate) fn spend(&mut self, units: usize) -> Result<()> {
+        self.used = self.used.saturating_add(units);
+        if self.used > self.limit {
+            return Err(Error::BudgetExceeded {
+                task: "geodesic",
+                budget: self.limit,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The geodesic from `start` to `goal` for a robot disk of radius `robot_radius` on the map of
+/// `planner`: the shortest path along which the disk clears every blocked cell and stays in
+/// the map (touching counts as clear), ignoring headings and curvature.
+///
+/// # Behaviour
+/// Builds the tangent graph of the map's convex corners for radius r − δ and searches it with
+/// A\* (see the [module documentation](self) for the method and its citations). If the
+/// straight segment is clear, that is the answer at once.
+///
+/// # Arguments
+/// * `planner` – the map and its obstacle structure ([`Planner::new`]); reuse it across queries.
+/// * `start`, `goal` – world positions (m), inside the map, each with the disk clear.
+/// * `robot_radius` – r (m), finite and ≥ [`MIN_GEODESIC_RADIUS`].
+/// * `options` – the work budget.
+///
+/// # Returns
+/// A [`Geodesic`] with `length ≤ ℓ(r) ≤ length + error_bound` (ℓ the true geodesic;
+/// `error_bound` about 10⁻⁸ m on ordinary paths), so `length` is a certified lower bound of
+/// every collision-free path. Start equal to goal gives length 0.
+///
+/// # Errors
+/// [`Error::NonFinite`] / [`Error::OutOfRange`] for a bad position, radius or budget;
+/// [`Error::OutsideMap`] for a position outside the map; [`Error::InCollision`] if the disk at
+/// the start or goal overlaps an obstacle; [`Error::NoPath`] if the goal cannot be reached;
+/// [`Error::BudgetExceeded`] past [`GeodesicOptions::max_work`].
+///
+/// # Performance
+/// Building the graph is O(corners · rectangles within 2r of a corner). The search expands
+/// each free arc at most a few times and tests the tangents of an expanded arc once, pruned by
+/// direction (only tangents the arc can turn into) and, once a path to the goal is known, by
+/// length. On the project's maps (≤ 8 000 corners) a query takes milliseconds to about a
+/// second; `stats` says where the time went.
+///
+/// ```
+/// use c2path::nalgebra::Point2;
+/// use c2path::{GeodesicOptions, Occupancy, OccupancyGrid, Planner, geodesic};
+///
+/// // 4 m × 2 m at 10 cm per cell, with a wall of one cell from x = 2 m up to y = 1.5 m.
+/// let mut grid = OccupancyGrid::filled(40, 20, 0.1, Point2::origin(), Occupancy::Free)?;
+/// for iy in 0..15 {
+///     grid.set(20, iy, Occupancy::Occupied);
+/// }
+/// let planner = Planner::new(grid);
+/// let (start, goal) = (Point2::new(1.0, 0.5), Point2::new(3.0, 0.5));
+/// let g = geodesic(&planner, start, goal, 0.2, &GeodesicOptions::default())?;
+/// assert!(g.length > (goal - start).norm());
+/// assert_eq!(g.arcs.len(), 2); // around the wall's two top corners
+/// # Ok::<(), c2path::Error>(())
+/// ```
+pub fn geodesic(
+    planner: &Planner,
+    start: Point2<f64>,
+    goal: Point2<f64>,
+    robot_radius: f64,
+    options: &GeodesicOptions,
+) -> Result<Geodesic> {
+    finite("robot radius", robot_radius)?;
+    if robot_radius < MIN_GEODESIC_RADIUS {
+        return Err(Error::OutOfRange {
+            name: "robot radius",
+            value: robot_radius,
+            expected: "must be at least 1e-6 m",
+        });
+    }
+    for (name, v) in [
+        ("start x", start.x),
+        ("start y", start.y),
+        ("goal x", goal.x),
+        ("goal y", goal.y),
+    ] {
+        finite(name, v)?;
+    }
+    options.validate()?;
+    let grid = planner.grid();
+    let obstacles = planner.obstacles();
+    for (p, end) in [(start, End::Start), (goal, End::Goal)] {
+        let (x, y) = (p.x, p.y);
+        if !grid.contains(p) {
+            return Err(Error::OutsideMap { end, x, y });
+        }
+        let distance = obstacles.distance(p);
+        if distance < robot_radius - TOUCH_TOLERANCE {
+            let radius = robot_radius;
+            return Err(Error::InCollision {
+                end,
+                x,
+                y,
+                distance,
+                radius,
+            });
+        }
+    }
+    let mut work = Work {
+        used: 0,
+        limit: options.max_work,
+    };
+    let r = robot_radius - TOUCH_TOLERANCE;
+    let scale = map_scale(grid);
+    // The arcs' ends may overshoot by this angle: δ/2 of distance, plus rounding.
+    let tolerance = (0.5 * TOUCH_TOLERANCE + 16.0 * f64::EPSILON * scale) / r;
+    let mut stats = GeodesicStats::default();
+    let mut counters = Counters::default();
+    let graph = build(
+        grid,
+        obstacles,
+        r,
+        tolerance,
+        [start, goal],
+        &mut work,
+        &mut stats,
+    )?;
+    let steps = graph.shortest(&mut work, &mut counters);
+    stats.expanded = counters.expanded;
+    stats.candidates = counters.candidates;
+    stats.visibility_tests = counters.visibility_tests;
+    stats.exact_tests = counters.exact_tests;
+    stats.edges = counters.edges;
+    stats.work = work.used;
+    let steps = steps?;
+    Ok(assemble(&graph, &steps, robot_radius, scale, stats))
+}
+
+/// The largest |coordinate| of the map's corners (m), for rounding bounds.
+fn map_scale(grid: &OccupancyGrid) -> f64 {
+    let (o, s) = (grid.origin(), grid.size());
+    [o.x, o.y, o.x + s.x, o.y + s.y]
+        .iter()
+        .fold(1.0, |m: f64, v| m.max(v.abs()))
+}
+
+/// The tangent graph of one query.
+fn build<'a>(
+    grid: &'a OccupancyGrid,
+    obstacles: &'a Obstacles,
+    r: f64,
+    tolerance: f64,
+    [start, goal]: [Point2<f64>; 2],
+    work: &mut Work,
+    stats: &mut GeodesicStats,
+) -> Result<Graph<'a>> {
+    let (arcs, corners) = arcs::corner_arcs(grid, obstacles, r, r - 0.5 * TOUCH_TOLERANCE, work)?;
+    stats.corners = corners;
+    stats.nodes = arcs.len();
+    let o = grid.origin();
+    let size = grid.size();
+    let area = [o.x, o.y, o.x + size.x, o.y + size.y];
+    let boxes: Vec<index::Rect> = arcs
+        .iter()
+        .map(|a| [a.centre.x, a.centre.y, a.centre.x, a.centre.y])
+        .collect();
+    // about 8 corners per bucket, and buckets no smaller than a cell
+    let side = (size.x * size.y * 8.0 / boxes.len().max(1) as f64)
+        .sqrt()
+        .max(grid.resolution());
+    let buckets = Buckets::new(&boxes, area, side);
+    Ok(Graph {
+        obstacles,
+        grid,
+        deep: std::cell::OnceCell::new(),
+        arcs,
+        buckets,
+        r,
+        tolerance,
+        start,
+        goal,
+    })
+}
+
+/// The [`Geodesic`] of the arcs `steps` of the shortest path.
+fn assemble(
+    graph: &Graph<'_>,
+    steps: &[search::Step],
+    robot_radius: f64,
+    scale: f64,
+    stats: GeodesicStats,
+) -> Geodesic {
+    let r = graph.r;
+    let mut path = vec![graph.start];
+    let mut arcs = Vec::new();
+    let mut length = 0.0;
+    let mut turning = 0.0;
+    for s in steps {
+        let arc = &graph.arcs[s.arc as usize];
+        let (a, b) = (arc.point(r, s.arrive), arc.point(r, s.depart));
+        length += (a - path[path.len() - 1]).norm();
+        let sweep = match s.turn {
+            Turn::Left => (s.depart - s.arrive).max(0.0),
+            Turn::Right => (s.depart - s.arrive).min(0.0),
+        };
+        path.push(a);
+        if sweep != 0.0 {
+            arcs.push(GeodesicArc {
+                from: path.len() - 1,
+                centre: arc.centre,
+                radius: r,
+                start_angle: arc.absolute(s.arrive),
+                sweep,
+            });
+            path.push(b);
+            length += r * sweep.abs();
+            turning += sweep.abs();
+        }
+    }
+    length += (graph.goal - path[path.len() - 1]).norm();
+    path.push(graph.goal);
+    // rounding: each vertex is within a few ulps of the coordinates' scale
+    let rounding =
+        path.len() as f64 * 16.0 * f64::EPSILON * (scale + r) + 4.0 * f64::EPSILON * length;
+    Geodesic {
+        length,
+        error_bound: 2.0 * TOUCH_TOLERANCE * (turning + 1.0) + rounding,
+        robot_radius,
+        path,
+        arcs,
+        turning,
+        stats,
+    }
+}
+
+#[cfg(test)]
+mod tests;

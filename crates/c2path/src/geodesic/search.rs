@@ -1,0 +1,446 @@
+//! A\* over the tangent graph, whose edges (the visible tangents) are made lazily.
+//!
+//! A search state is an arrival on a free arc: the arc, the turn the path makes around it
+//! and the arrival angle. Leaving it, the path follows the arc in its turn's sense to a
+//! departure angle and leaves along the tangent to the next arc (or to the goal). The tangents
+//! leaving an arc with a turn do not depend on where the path arrived, so they are made (and
+//! tested for visibility) once, when the first arrival there is expanded, and reused by later
+//! ones. The heuristic is the straight-line distance to the goal (consistent), and with an
+//! upper bound `U` (the best path to the goal found so far) only tangents that can lie on a
+//! path shorter than `U` are made.
+
+use std::cell::OnceCell;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+use std::f64::consts::{FRAC_PI_2, PI, SQRT_2};
+
+use nalgebra::Point2;
+
+use super::Work;
+use super::arcs::CornerArc;
+use super::index::{Buckets, Rect};
+use super::sight::DeepCells;
+use super::tangent::{Disc, Tangent, Turn, tangent};
+use crate::clearance::{Obstacles, TOUCH_TOLERANCE};
+use crate::error::{Error, Result};
+use crate::map::OccupancyGrid;
+
+/// The tangent graph of one query: the free arcs of radius `r`, the start and the goal.
+pub(crate) struct Graph<'a> {
+    pub obstacles: &'a Obstacles,
+    pub grid: &'a OccupancyGrid,
+    /// The quick rejection of segments that meet a cell wholly inside the grown obstacles,
+    /// made once the exact tests have cost about as much as making it.
+    pub deep: OnceCell<DeepCells>,
+    pub arcs: Vec<CornerArc>,
+    pub buckets: Buckets,
+    /// The circles' radius, and the radius segments are tested for.
+    pub r: f64,
+    /// Angular slack (rad) of the arcs' ends.
+    pub tolerance: f64,
+    pub start: Point2<f64>,
+    pub goal: Point2<f64>,
+}
+
+/// What the search counted.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Counters {
+    pub expanded: usize,
+    pub candidates: usize,
+    pub visibility_tests: usize,
+    pub exact_tests: usize,
+    pub walked: usize,
+    pub edges: usize,
+}
+
+/// One arc on the shortest path: where the path arrives on it and where it leaves.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Step {
+    pub arc: u32,
+    pub turn: Turn,
+    pub arrive: f64,
+    pub depart: f64,
+}
+
+/// Node ids: the arcs are `0..n`; these two are the ends.
+const START: u32 = u32::MAX - 1;
+const GOAL: u32 = u32::MAX;
+
+/// A tangent leaving an arc (or the start) with a turn.
+#[derive(Debug, Clone, Copy)]
+struct Edge {
+    target: u32,
+    turn: Turn,
+    /// The departure angle on the source arc (relative), and the arrival angle on the target.
+    depart: f64,
+    arrive: f64,
+    length: f64,
+    /// Straight-line distance from the arrival point to the goal.
+    h: f64,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct State {
+    node: u32,
+    turn: Turn,
+    arrive: f64,
+    g: f64,
+    parent: u32,
+    /// The departure angle on the parent's arc.
+    depart: f64,
+}
+
+impl Graph<'_> {
+    fn disc(&self, node: u32, turn: Turn) -> Disc {
+        match node {
+            START => Disc {
+                centre: self.start,
+                signed_radius: 0.0,
+            },
+            GOAL => Disc {
+                centre: self.goal,
+                signed_radius: 0.0,
+            },
+            k => Disc {
+                centre: self.arcs[k as usize].centre,
+                signed_radius: turn.sign() * self.r,
+            },
+        }
+    }
+
+    /// True iff the disk swept along `a`–`b` clears the obstacles (touching counts as clear).
+    ///
+    /// Costs one unit per grid cell walked, and 16 for an exact test.
+    fn visible(
+        &self,
+        a: Point2<f64>,
+        b: Point2<f64>,
+        work: &mut Work,
+        counters: &mut Counters,
+    ) -> Result<bool> {
+        counters.visibility_tests += 1;
+        let cells = self.grid.width() * self.grid.height();
+        if self.deep.get().is_none() && counters.exact_tests >= cells / 64 {
+            work.spend(cells)?;
+            let _ = self
+                .deep
+                .set(DeepCells::new(self.grid, self.r - TOUCH_TOLERANCE));
+        }
+        if let Some(deep) = self.deep.get() {
+            let mut walked = 0;
+            let blocked = deep.blocks(a, b, &mut walked);
+            counters.walked += walked;
+            work.spend(walked)?;
+            if blocked {
+                return Ok(false);
+            }
+        }
+        counters.exact_tests += 1;
+        work.spend(16)?;
+        self.obstacles.segment_clear(a, b, self.r)
+    }
+
+    /// The tangent from (`from`, `turn`) to (`to`, `to_turn`) if it leaves and arrives on the
+    /// free arcs.
+    fn arc_tangent(&self, from: u32, turn: Turn, to: u32, to_turn: Turn) -> Option<Tangent> {
+        let t = tangent(self.disc(from, turn), self.disc(to, to_turn))?;
+        let on_arc = |node: u32, p: Point2<f64>| match node {
+            START | GOAL => true,
+            k => {
+                let arc = &self.arcs[k as usize];
+                arc.contains((p - arc.centre) / self.r, self.tolerance)
+            }
+        };
+        (on_arc(from, t.from) && on_arc(to, t.to)).then_some(t)
+    }
+
+    /// The relative angle of point `p` on the arc of `node` (0 at a point).
+    fn angle(&self, node: u32, p: Point2<f64>) -> f64 {
+        match node {
+            START | GOAL => 0.0,
+            k => {
+                let arc = &self.arcs[k as usize];
+                arc.angle_of((p - arc.centre) / self.r)
+            }
+        }
+    }
+
+    /// The tangents leaving `source` with `turn` that can lie on a path shorter than `upper`,
+    /// given that the path reaches the source at cost ≥ `g_low`; each tested for visibility.
+    fn edges(
+        &self,
+        source: u32,
+        turn: Turn,
+        g_low: f64,
+        upper: f64,
+        work: &mut Work,
+        counters: &mut Counters,
+    ) -> Result<Vec<Edge>> {
+        let mut edges = Vec::new();
+        let centre = self.disc(source, turn).centre;
+        let r = self.r;
+        // to the goal
+        if let Some(t) = self.arc_tangent(source, turn, GOAL, Turn::Left) {
+            counters.candidates += 1;
+            if g_low + t.length < upper && self.visible(t.from, t.to, work, counters)? {
+                edges.push(Edge {
+                    target: GOAL,
+                    turn: Turn::Left,
+                    depart: self.angle(source, t.from),
+                    arrive: 0.0,
+                    length: t.length,
+                    h: 0.0,
+                });
+            }
+        }
+        // the region of useful arc centres: |centre − c| + |c − goal| ≤ budget + 3r
+        let budget = upper - g_low + 3.0 * r;
+        let region: Rect = if budget.is_finite() {
+            let mid = nalgebra::center(&centre, &self.goal);
+            let half = 0.5 * budget;
+            [mid.x - half, mid.y - half, mid.x + half, mid.y + half]
+        } else {
+            [
+                f64::NEG_INFINITY,
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+                f64::INFINITY,
+            ]
+        };
+        // the directions the path can leave in: the arc's tangent directions
+        let cone = match source {
+            START => None,
+            k => {
+                let arc = &self.arcs[k as usize];
+                let mid = arc.absolute(0.5 * (arc.lo + arc.hi)) + turn.sign() * FRAC_PI_2;
+                Some((mid, 0.5 * (arc.hi - arc.lo) + self.tolerance))
+            }
+        };
+        let source_arc = self.arcs.get(source as usize);
+        let [bx0, by0, bx1, by1] = self.buckets.range(region);
+        for by in by0..=by1 {
+            for bx in bx0..=bx1 {
+                let items = self.buckets.bucket(bx, by);
+                if items.is_empty() {
+                    continue;
+                }
+                if let Some((mid, half)) = cone
+                    && !in_cone(centre, self.buckets.bucket_box(bx, by), mid, half, 2.0 * r)
+                {
+                    continue;
+                }
+                work.spend(items.len())?;
+                for &m in items {
+                    if m == source {
+                        continue;
+                    }
+                    let cm = self.arcs[m as usize].centre;
+                    let reach = (cm - centre).norm() + (cm - self.goal).norm();
+                    if g_low + reach - 3.0 * r >= upper {
+                        continue;
+                    }
+                    for to_turn in Turn::BOTH {
+                        if let Some(arc) = source_arc {
+                            let target = &self.arcs[m as usize];
+                            if !arc.faces(target, to_turn != turn, 4.0 * self.tolerance) {
+                                continue;
+                            }
+                        }
+                        counters.candidates += 1;
+                        let Some(t) = self.arc_tangent(source, turn, m, to_turn) else {
+                            continue;
+                        };
+                        let h = (t.to - self.goal).norm();
+                        if g_low + t.length + h >= upper {
+                            continue;
+                        }
+                        if self.visible(t.from, t.to, work, counters)? {
+                            edges.push(Edge {
+                                target: m,
+                                turn: to_turn,
+                                depart: self.angle(source, t.from),
+                                arrive: self.angle(m, t.to),
+                                length: t.length,
+                                h,
+                            });
+                        }
+                    }
+                }
+            }
+        }
+        counters.edges += edges.len();
+        Ok(edges)
+    }
+
+    /// The shortest path from the start to the goal: the arcs it wraps, in order (none for
+    /// the straight segment).
+    ///
+    /// # Errors
+    /// [`Error::NoPath`] if the goal is not reachable; the budget's error if `work` runs out.
+    pub(crate) fn shortest(&self, work: &mut Work, counters: &mut Counters) -> Result<Vec<Step>> {
+        if self.visible(self.start, self.goal, work, counters)? {
+            return Ok(Vec::new());
+        }
+        let n = self.arcs.len();
+        let r = self.r;
+        let tol = self.tolerance;
+        let mut lists: Vec<Option<Vec<Edge>>> = vec![None; 2 * n];
+        // the arrivals expanded on each (arc, turn): (angle, cost)
+        let mut expanded: Vec<Vec<(f64, f64)>> = vec![Vec::new(); 2 * n];
+        let mut states: Vec<State> = Vec::new();
+        let mut heap = BinaryHeap::new();
+        let mut upper = f64::INFINITY;
+        let mut best: Option<u32> = None;
+        // (angle a, cost g) at (arc, turn) is dominated by an expanded arrival that can follow
+        // the arc to a at no greater cost
+        let dominated = |list: &[(f64, f64)], turn: Turn, a: f64, g: f64| {
+            list.iter().any(|&(a0, g0)| {
+                let sweep = turn.sign() * (a - a0);
+                sweep >= -tol && g0 + r * sweep.max(0.0) <= g
+            })
+        };
+        let start = State {
+            node: START,
+            turn: Turn::Left,
+            arrive: 0.0,
+            g: 0.0,
+            parent: u32::MAX,
+            depart: 0.0,
+        };
+        states.push(start);
+        heap.push(Reverse((heap_key((self.start - self.goal).norm()), 0u32)));
+        let mut start_edges = None;
+        while let Some(Reverse((bits, id))) = heap.pop() {
+            let f = f64::from_bits(bits);
+            if f >= upper {
+                break;
+            }
+            let state = states[id as usize];
+            let edges: &[Edge] = if state.node == START {
+                start_edges.get_or_insert(self.edges(
+                    START,
+                    Turn::Left,
+                    0.0,
+                    upper,
+                    work,
+                    counters,
+                )?)
+            } else {
+                let key = 2 * state.node as usize + state.turn.index();
+                if dominated(&expanded[key], state.turn, state.arrive, state.g) {
+                    continue;
+                }
+                expanded[key].push((state.arrive, state.g));
+                if lists[key].is_none() {
+                    // every later arrival here costs ≥ g − √2 r (consistent heuristic, and
+                    // arrival points on one quarter circle are at most √2 r apart)
+                    let g_low = (state.g - SQRT_2 * r).max(0.0);
+                    lists[key] =
+                        Some(self.edges(state.node, state.turn, g_low, upper, work, counters)?);
+                }
+                lists[key].as_deref().unwrap_or_default()
+            };
+            counters.expanded += 1;
+            let sign = state.turn.sign();
+            for e in edges {
+                let sweep = if state.node == START {
+                    0.0
+                } else {
+                    let s = sign * (e.depart - state.arrive);
+                    if s < -tol {
+                        continue;
+                    }
+                    s.max(0.0)
+                };
+                let g = state.g + r * sweep + e.length;
+                if g + e.h >= upper {
+                    continue;
+                }
+                let next = State {
+                    node: e.target,
+                    turn: e.turn,
+                    arrive: e.arrive,
+                    g,
+                    parent: id,
+                    depart: e.depart,
+                };
+                if e.target == GOAL {
+                    upper = g;
+                    best = Some(states.len() as u32);
+                    states.push(next);
+                    continue;
+                }
+                let key = 2 * e.target as usize + e.turn.index();
+                if dominated(&expanded[key], e.turn, e.arrive, g) {
+                    continue;
+                }
+                work.spend(1)?;
+                heap.push(Reverse((heap_key(g + e.h), states.len() as u32)));
+                states.push(next);
+            }
+        }
+        let Some(mut id) = best else {
+            return Err(Error::NoPath {
+                expanded: counters.expanded,
+            });
+        };
+        // walk back: each state knows where the path left its parent's arc
+        let mut steps = Vec::new();
+        let mut depart_here = 0.0;
+        loop {
+            let s = states[id as usize];
+            if s.node != GOAL && s.node != START {
+                steps.push(Step {
+                    arc: s.node,
+                    turn: s.turn,
+                    arrive: s.arrive,
+                    depart: depart_here,
+                });
+            }
+            if s.node == START {
+                break;
+            }
+            depart_here = s.depart;
+            id = s.parent;
+        }
+        steps.reverse();
+        Ok(steps)
+    }
+}
+
+/// The heap key of a cost: non-negative floats order as their bits.
+fn heap_key(f: f64) -> u64 {
+    f.max(0.0).to_bits()
+}
+
+/// True if box `b` may hold a point whose direction from `c` is within `half` (+ the widening
+/// of inner tangents, asin(`inner`/distance)) of `mid`.
+fn in_cone(c: Point2<f64>, b: Rect, mid: f64, half: f64, inner: f64) -> bool {
+    let dx = (b[0] - c.x).max(c.x - b[2]).max(0.0);
+    let dy = (b[1] - c.y).max(c.y - b[3]).max(0.0);
+    let dmin = dx.hypot(dy);
+    if dmin <= inner {
+        return true;
+    }
+    let half = half + (inner / dmin).asin();
+    if half >= PI {
+        return true;
+    }
+    // the box's angular extent from c lies between its corners' directions (it does not
+    // contain c); a box across the backward ray has corners more than π apart
+    let rel = |x: f64, y: f64| {
+        let a = (y - c.y).atan2(x - c.x) - mid;
+        (a + PI).rem_euclid(2.0 * PI) - PI
+    };
+    let clamp = |v: f64| v.clamp(-1e300, 1e300);
+    let (x0, y0, x1, y1) = (clamp(b[0]), clamp(b[1]), clamp(b[2]), clamp(b[3]));
+    let corners = [rel(x0, y0), rel(x1, y0), rel(x1, y1), rel(x0, y1)];
+    let lo = corners.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = corners.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if hi - lo > PI {
+        // across the back: the extent is [hi, π] ∪ [−π, lo]
+        hi <= half || lo >= -half
+    } else {
+        hi >= -half && lo <= half
+    }
+}
