@@ -252,3 +252,102 @@ fn free_arcs(
         arcs.push(CornerArc::new(centre, quadrant, lo, FRAC_PI_2));
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// On random grids: the convex corners are the lattice points with one blocked cell of
+    /// four, and along each corner's quarter circle the free arcs are exactly the angles where
+    /// `Obstacles::distance` (an independent exact distance) is at least ρ, sampled every
+    /// 0.1° away from the arcs' ends.
+    #[test]
+    fn free_arcs_match_sampled_distances() {
+        let mut seed = 0xD1B5_4A32_D192_ED03u64;
+        let mut next = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..30 {
+            let (w, h) = (4 + (next() * 8.0) as usize, 4 + (next() * 8.0) as usize);
+            let res = 0.05 + next() * 0.2;
+            let origin = Point2::new(next() * 4.0 - 2.0, next() * 4.0 - 2.0);
+            let density = 0.1 + 0.4 * next();
+            let blocked: Vec<bool> = (0..w * h).map(|_| next() < density).collect();
+            let grid = OccupancyGrid::from_blocked(w, h, res, origin, blocked).unwrap();
+            let obstacles = Obstacles::new(&grid);
+            let r = res * (0.2 + 1.5 * next());
+            let rho = r - 0.5e-9;
+            let mut work = Work {
+                used: 0,
+                limit: usize::MAX,
+            };
+            let (arcs, convex) = corner_arcs(&grid, &obstacles, r, rho, &mut work).unwrap();
+            let is_blocked =
+                |i: isize, j: isize| i < 0 || j < 0 || !grid.is_free(i as usize, j as usize);
+            let mut corners = Vec::new();
+            for j in 0..=h as isize {
+                for i in 0..=w as isize {
+                    let around = [(i, j), (i - 1, j), (i - 1, j - 1), (i, j - 1)];
+                    let b: Vec<usize> = (0..4)
+                        .filter(|&k| is_blocked(around[k].0, around[k].1))
+                        .collect();
+                    if b.len() == 1 {
+                        let c = origin + Vector2::new(i as f64 * res, j as f64 * res);
+                        corners.push((c, ((b[0] + 2) % 4) as u8));
+                    }
+                }
+            }
+            assert_eq!(convex, corners.len(), "case {case}");
+            for (c, q) in corners {
+                let mine: Vec<&CornerArc> = arcs
+                    .iter()
+                    .filter(|a| a.quadrant == q && (a.centre - c).norm() < 1e-9 * res)
+                    .collect();
+                for k in 0..=900 {
+                    let t = FRAC_PI_2 * f64::from(k) / 900.0;
+                    let near_end = mine
+                        .iter()
+                        .any(|a| (t - a.lo).abs() < 1e-6 || (t - a.hi).abs() < 1e-6);
+                    if near_end {
+                        continue;
+                    }
+                    let a = f64::from(q) * FRAC_PI_2 + t;
+                    let p = c + Vector2::new(a.cos(), a.sin()) * r;
+                    let free = obstacles.distance(p) >= rho;
+                    let inside = mine.iter().any(|a| a.lo <= t && t <= a.hi);
+                    assert_eq!(
+                        free, inside,
+                        "case {case}: corner {c:?} q {q} at {t}: {mine:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn containment_and_facing() {
+        let arc = CornerArc::new(Point2::origin(), 1, 0.2, 1.0);
+        let at = |a: f64| Vector2::new(a.cos(), a.sin());
+        let q = FRAC_PI_2;
+        assert!(arc.contains(at(q + 0.5), 0.0));
+        assert!(arc.contains(at(q + 0.2), 1e-12));
+        assert!(arc.contains(at(q + 1.0), 1e-12));
+        assert!(!arc.contains(at(q + 0.19), 1e-3));
+        assert!(!arc.contains(at(q + 1.01), 1e-3));
+        assert!(!arc.contains(at(q + 0.5 + std::f64::consts::PI), 1e-3));
+        assert!((arc.angle_of(at(q + 0.7)) - 0.7).abs() < 1e-15);
+        assert_eq!(arc.angle_of(at(q + 0.1)), 0.2);
+        // NE [0, π/2] and SE [3π/2, 2π] meet at angle 0: they face each other only there
+        let ne = CornerArc::new(Point2::origin(), 0, 0.0, FRAC_PI_2);
+        let se = CornerArc::new(Point2::origin(), 3, 0.0, FRAC_PI_2);
+        let sw = CornerArc::new(Point2::origin(), 2, 0.5, 1.0);
+        assert!(ne.faces(&se, false, 1e-9));
+        assert!(!ne.faces(&sw, false, 1e-9));
+        assert!(ne.faces(&sw, true, 1e-9));
+        let se_part = CornerArc::new(Point2::origin(), 3, 0.0, 1.0);
+        assert!(!ne.faces(&se_part, false, 1e-3));
+    }
+}

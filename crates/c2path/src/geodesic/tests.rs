@@ -390,3 +390,142 @@ fn between_inscribed_and_circumscribed_polygons() {
     eprintln!("{compared} compared, {unreachable} unreachable; widest sandwich {worst_gap:.4} r");
     assert!(compared >= 20, "{compared}");
 }
+
+// ---------------------------------------------------------------------------------------------
+// Errors: every bad input is a typed error, none a panic
+// ---------------------------------------------------------------------------------------------
+
+/// The variant of a bad-input error and the parameter it names.
+fn bad(e: Error) -> (&'static str, &'static str) {
+    match e {
+        Error::NonFinite { name, .. } => ("non-finite", name),
+        Error::OutOfRange { name, .. } => ("out of range", name),
+        e => panic!("unexpected {e}"),
+    }
+}
+
+#[test]
+fn bad_numbers_are_typed_errors() {
+    let planner = map(30, 20, 0.1, &[[10, 0, 11, 15]]);
+    let fails = |s, g, r| bad(run(&planner, s, g, r).unwrap_err());
+    let (ok, other) = ((0.5, 0.5), (2.5, 0.5));
+    for r in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        assert_eq!(fails(ok, other, r), ("non-finite", "robot radius"));
+    }
+    for r in [0.0, -0.2, 1e-7, -f64::MIN_POSITIVE] {
+        assert_eq!(fails(ok, other, r), ("out of range", "robot radius"));
+    }
+    assert_eq!(
+        fails((f64::NAN, 0.5), other, 0.2),
+        ("non-finite", "start x")
+    );
+    assert_eq!(
+        fails((0.5, f64::INFINITY), other, 0.2),
+        ("non-finite", "start y")
+    );
+    assert_eq!(fails(ok, (2.5, f64::NAN), 0.2), ("non-finite", "goal y"));
+    let zero = GeodesicOptions::new().max_work(0);
+    let e = geodesic(
+        &planner,
+        Point2::new(0.5, 0.5),
+        Point2::new(2.5, 0.5),
+        0.2,
+        &zero,
+    );
+    assert_eq!(bad(e.unwrap_err()), ("out of range", "max work"));
+}
+
+/// The variant of an error and the end it is about, for compact assertions.
+fn kind(e: Error) -> (&'static str, Option<End>) {
+    match e {
+        Error::OutsideMap { end, .. } => ("outside", Some(end)),
+        Error::InCollision { end, .. } => ("collision", Some(end)),
+        Error::NoPath { .. } => ("no path", None),
+        e => panic!("unexpected {e}"),
+    }
+}
+
+#[test]
+fn ends_outside_in_collision_or_cut_off() {
+    // 3 m × 2 m, a wall at x ∈ [1.0, 1.1] up to y = 1.5, a closed box around (2.5, 1.0)
+    let boxed = [
+        [10, 0, 11, 15],
+        [20, 5, 30, 6],
+        [20, 15, 30, 16],
+        [20, 5, 21, 16],
+    ];
+    let planner = map(30, 20, 0.1, &boxed);
+    let fails = |s, g, r| kind(run(&planner, s, g, r).unwrap_err());
+    let (start, goal) = (Some(End::Start), Some(End::Goal));
+    assert_eq!(fails((-0.1, 0.5), (0.5, 0.5), 0.2), ("outside", start));
+    assert_eq!(fails((0.5, 0.5), (0.5, 2.01), 0.2), ("outside", goal));
+    // the disk overlaps the wall, or leaves the map
+    assert_eq!(fails((0.85, 0.5), (0.5, 0.5), 0.2), ("collision", start));
+    assert_eq!(fails((0.5, 0.5), (0.1, 0.5), 0.2), ("collision", goal));
+    // touching the wall is clear
+    assert!(run(&planner, (0.8, 0.5), (0.5, 0.5), 0.2).is_ok());
+    // the closed box
+    assert_eq!(fails((0.5, 0.5), (2.55, 1.05), 0.2), ("no path", None));
+    // a radius larger than the map: the start is in collision
+    assert_eq!(fails((0.5, 0.5), (2.5, 0.5), 1e300), ("collision", start));
+}
+
+#[test]
+fn degenerate_maps() {
+    // every cell blocked: no position is clear
+    let full = map(4, 4, 1.0, &[[0, 0, 4, 4]]);
+    let e = run(&full, (1.5, 1.5), (2.5, 2.5), 0.2).unwrap_err();
+    assert_eq!(kind(e), ("collision", Some(End::Start)));
+    // one free cell: start equals goal, or a goal beyond the cell's reach
+    let one = map(1, 1, 1.0, &[]);
+    assert_eq!(run(&one, (0.5, 0.5), (0.5, 0.5), 0.5).unwrap().length, 0.0);
+    let e = run(&one, (0.5, 0.5), (0.6, 0.5), 0.5).unwrap_err();
+    assert!(
+        matches!(e, Error::InCollision { end: End::Goal, .. }),
+        "{e}"
+    );
+    // a checkerboard: each free cell is clear at its centre, but they meet only at pinch
+    // points, where no convex corner has a free arc
+    let cells: Vec<[usize; 4]> = (0..64)
+        .filter(|i| (i % 8 + i / 8) % 2 == 0)
+        .map(|i| [i % 8, i / 8, i % 8 + 1, i / 8 + 1])
+        .collect();
+    let board = map(8, 8, 1.0, &cells);
+    let e = run(&board, (1.5, 0.5), (3.5, 0.5), 0.3).unwrap_err();
+    assert_eq!(kind(e), ("no path", None));
+}
+
+#[test]
+fn a_budget_stops_the_search() {
+    // a comb of walls: the path winds through every gap
+    let walls: Vec<[usize; 4]> = (0..10)
+        .map(|i| {
+            let x = 4 + 6 * i;
+            if i % 2 == 0 {
+                [x, 0, x + 1, 30]
+            } else {
+                [x, 10, x + 1, 40]
+            }
+        })
+        .collect();
+    let planner = map(64, 40, 0.1, &walls);
+    let (s, g) = (Point2::new(0.2, 0.2), Point2::new(6.2, 3.8));
+    let full = geodesic(&planner, s, g, 0.1, &GeodesicOptions::default()).unwrap();
+    assert!(full.arcs.len() >= 10, "{:?}", full.arcs.len());
+    assert_clear(&planner, &full);
+    let small = GeodesicOptions::new().max_work(full.stats.work / 2);
+    let e = geodesic(&planner, s, g, 0.1, &small).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            Error::BudgetExceeded {
+                task: "geodesic",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    // exactly enough is enough
+    let enough = GeodesicOptions::new().max_work(full.stats.work);
+    assert_eq!(geodesic(&planner, s, g, 0.1, &enough).unwrap(), full);
+}
