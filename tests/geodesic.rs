@@ -8,8 +8,8 @@ use std::time::Instant;
 
 use c2path::nalgebra::{Point2, Vector2};
 use c2path::{
-    Error, Geodesic, GeodesicOptions, OccupancyGrid, Planner, TOUCH_TOLERANCE, Thresholds,
-    geodesic, load_image, load_movingai_map, load_ros_map,
+    Error, Geodesic, GeodesicOptions, Method, OccupancyGrid, PlanOptions, Planner, Pose,
+    TOUCH_TOLERANCE, Thresholds, geodesic, load_image, load_movingai_map, load_ros_map,
 };
 use c2path_suite::{asset, data, xorshift};
 use cpu_time::ThreadTime;
@@ -179,4 +179,72 @@ fn timing_on_the_bench_mr_maps() {
             timing(&format!("{name} at {res} m"), scaled(&g, res), 0.2, seed);
         }
     }
+}
+
+/// The lower-bound property: for random queries, every method's plan whose clearance report
+/// says collision-free is at least as long as the geodesic, and whenever a method finds a
+/// collision-free path the geodesic exists.
+fn below_every_certified_plan(name: &str, grid: OccupancyGrid, queries: usize, seed: u64) {
+    let planner = Planner::new(grid);
+    let options = PlanOptions::default();
+    let r = options.get_robot_radius();
+    let mut rng = uniform(seed);
+    let (mut compared, mut ratios) = (0, Vec::new());
+    for _ in 0..queries {
+        // the safe method's precondition: the ends clear by a quarter radius
+        let (s, t) = (
+            random_position(&mut rng, &planner, 1.25 * r),
+            random_position(&mut rng, &planner, 1.25 * r),
+        );
+        let heading = |u: f64| (2.0 * u - 1.0) * std::f64::consts::PI;
+        let (a, b) = (
+            Pose::new(s.x, s.y, heading(rng())),
+            Pose::new(t.x, t.y, heading(rng())),
+        );
+        let geo = geodesic(&planner, s, t, r, &GeodesicOptions::default());
+        for method in Method::ALL {
+            let Ok(plan) = planner.plan(a, b, &options.clone().method(method)) else {
+                continue;
+            };
+            if !plan.clearance.collision_free {
+                continue;
+            }
+            let geo = geo
+                .as_ref()
+                .unwrap_or_else(|e| panic!("{name} {method}: a collision-free plan but {e}"));
+            assert!(
+                plan.length >= geo.length - 1e-9,
+                "{name} {method} {s:?} → {t:?}: plan {} < geodesic {}",
+                plan.length,
+                geo.length
+            );
+            ratios.push(plan.length / geo.length);
+            compared += 1;
+        }
+        if let Ok(geo) = &geo {
+            assert_valid(&planner, geo, s, t);
+        }
+    }
+    ratios.sort_by(f64::total_cmp);
+    eprintln!(
+        "{name}: {compared} collision-free plans ≥ the geodesic; plan / geodesic min {:.4}, median {:.4}",
+        ratios.first().copied().unwrap_or(f64::NAN),
+        ratios.get(ratios.len() / 2).copied().unwrap_or(f64::NAN)
+    );
+    assert!(
+        compared >= queries,
+        "{name}: only {compared} plans compared"
+    );
+}
+
+#[test]
+fn below_every_certified_plan_on_the_maze() {
+    below_every_certified_plan("maze", maze(), 4 * queries(), 21);
+}
+
+#[test]
+fn below_every_certified_plan_elsewhere() {
+    let ros = load_ros_map(asset("ros/turtlebot3_world.yaml")).unwrap();
+    below_every_certified_plan("turtlebot3_world", ros, queries(), 22);
+    below_every_certified_plan("lak304d", movingai("lak304d.map", 0.2), queries(), 23);
 }
