@@ -17,6 +17,7 @@ use clap::{Parser, Subcommand};
 use serde_json::{Value, json};
 
 mod bundled;
+mod geodesic;
 mod paper;
 mod render;
 mod speed;
@@ -42,6 +43,9 @@ enum Command {
     /// Run the paper's experiments (Table I, settings 1 and 2 on the bundled maze) with every
     /// method: compare pictures, a markdown table and the paper's claims checked.
     Paper(paper::PaperArgs),
+    /// The geodesic: the shortest collision-free path of the robot disk (no headings, no
+    /// curvature limit), a lower bound of every planner's length.
+    Geodesic(geodesic::GeodesicArgs),
 }
 
 #[derive(clap::Args, Debug)]
@@ -152,6 +156,7 @@ fn main() -> ExitCode {
         Command::Plan(args) => run_plan(&args),
         Command::BenchScen(args) => run_bench(&args),
         Command::Paper(args) => paper::run(&args),
+        Command::Geodesic(args) => geodesic::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
