@@ -52,9 +52,9 @@ use index::Buckets;
 use search::{Counters, Graph};
 use tangent::Turn;
 
-/// Default work budget of one geodesic: 2·10⁹ units (see [`GeodesicOptions::max_work`]),
-/// about a minute on one core; the project's maps need at most ~10⁸.
-pub const DEFAULT_MAX_WORK: usize = 2_000_000_000;
+/// Default work budget of one geodesic: 10⁹ units (see [`GeodesicOptions::max_work`]), about
+/// 10 s on one core and at most ~2 GB; the project's maps need at most ~5·10⁷.
+pub const DEFAULT_MAX_WORK: usize = 1_000_000_000;
 
 /// The smallest robot radius a geodesic accepts: 1 µm (the circles have radius r − 10⁻⁹ m).
 pub const MIN_GEODESIC_RADIUS: f64 = 1e-6;
@@ -84,8 +84,9 @@ impl GeodesicOptions {
 
     /// The most work (≥ 1) one geodesic may do, in units of about 10 ns: a map cell (the
     /// distance transform), an obstacle rectangle near a corner, a corner examined as a
-    /// tangent's target, a grid cell walked by the quick visibility test and a search state
-    /// count one unit each, an exact visibility test 16. Past it [`geodesic`] fails with
+    /// tangent's target and a grid cell walked by the quick visibility test count one unit
+    /// each, an exact visibility test and a search state 32 (so the budget also bounds the
+    /// memory, to about 2 bytes per unit). Past it [`geodesic`] fails with
     /// [`Error::BudgetExceeded`] instead of answering.
     pub fn max_work(mut self, units: usize) -> Self {
         self.max_work = units;

@@ -62,6 +62,10 @@ pub(crate) struct Step {
     pub depart: f64,
 }
 
+/// The work units of an exact visibility test (about 0.3 µs) and of a kept search state or
+/// edge (about 50 bytes): so the budget bounds the memory too, to ~2 bytes per unit.
+const HEAVY: usize = 32;
+
 /// Node ids: the arcs are `0..n`; these two are the ends.
 const START: u32 = u32::MAX - 1;
 const GOAL: u32 = u32::MAX;
@@ -110,7 +114,8 @@ impl Graph<'_> {
 
     /// True iff the disk swept along `a`–`b` clears the obstacles (touching counts as clear).
     ///
-    /// Costs one unit per grid cell walked, and 16 for an exact test.
+    /// Costs one unit per grid cell walked, and [`HEAVY`] for an exact test (whose edge may
+    /// be kept).
     fn visible(
         &self,
         a: Point2<f64>,
@@ -136,7 +141,7 @@ impl Graph<'_> {
             }
         }
         counters.exact_tests += 1;
-        work.spend(16)?;
+        work.spend(HEAVY)?;
         self.obstacles.segment_clear(a, b, self.r)
     }
 
@@ -374,7 +379,7 @@ impl Graph<'_> {
                 if dominated(&expanded[key], e.turn, e.arrive, g) {
                     continue;
                 }
-                work.spend(1)?;
+                work.spend(HEAVY)?;
                 heap.push(Reverse((heap_key(g + e.h), states.len() as u32)));
                 states.push(next);
             }

@@ -254,32 +254,29 @@ fn polygon_oracle(
             (b - a).perp(&(p - a)) > tol * (b - a).norm()
         })
     };
-    // separated iff some axis (an edge normal of either, or the segment's direction) has the
-    // segment on one side of the polygon, touching allowed
+    // Cyrus–Beck: clip the segment to each edge's inner half-plane shrunk by tol; what
+    // remains meets the polygon's interior (touching the border is allowed)
     let crosses = |a: Point2<f64>, b: Point2<f64>, poly: &[Point2<f64>]| {
-        let mut axes: Vec<Vector2<f64>> = (0..poly.len())
-            .map(|i| {
-                let e = poly[(i + 1) % poly.len()] - poly[i];
-                Vector2::new(e.y, -e.x)
-            })
-            .collect();
-        axes.push(Vector2::new(a.y - b.y, b.x - a.x));
-        axes.push(b - a);
-        !axes.iter().any(|n| {
-            let len = n.norm();
-            if len == 0.0 {
+        let (mut t0, mut t1) = (0.0f64, 1.0f64);
+        for i in 0..poly.len() {
+            let (p, q) = (poly[i], poly[(i + 1) % poly.len()]);
+            let e = q - p;
+            let outward = Vector2::new(e.y, -e.x) / e.norm();
+            // inside: outward · (x − p) < −tol
+            let (fa, fb) = (outward.dot(&(a - p)) + tol, outward.dot(&(b - p)) + tol);
+            if fa >= 0.0 && fb >= 0.0 {
                 return false;
             }
-            let n = n / len;
-            let (s0, s1) = (n.dot(&a.coords), n.dot(&b.coords));
-            let (p0, p1) = poly
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-                    let d = n.dot(&p.coords);
-                    (lo.min(d), hi.max(d))
-                });
-            s0.max(s1) <= p0 + tol || s0.min(s1) >= p1 - tol
-        })
+            if fa >= 0.0 {
+                t0 = t0.max(fa / (fa - fb));
+            } else if fb >= 0.0 {
+                t1 = t1.min(fa / (fa - fb));
+            }
+            if t0 >= t1 {
+                return false;
+            }
+        }
+        true
     };
     let mut nodes = vec![s, g];
     for (i, poly) in polygons.iter().enumerate() {
@@ -321,8 +318,7 @@ fn polygon_oracle(
 }
 
 /// On random small grids (1 m cells) the geodesic lies between the inscribed and the
-/// circumscribed 16-gon's, and is unreachable exactly when... at least when the inscribed one
-/// is, and reachable when the circumscribed one is.
+/// circumscribed 16-gon's; it is unreachable only when the circumscribed one is.
 #[test]
 fn between_inscribed_and_circumscribed_polygons() {
     let mut seed = 0x9E37_79B9_7F4A_7C15u64;
@@ -528,4 +524,48 @@ fn a_budget_stops_the_search() {
     // exactly enough is enough
     let enough = GeodesicOptions::new().max_work(full.stats.work);
     assert_eq!(geodesic(&planner, s, g, 0.1, &enough).unwrap(), full);
+}
+
+/// The sandwich closes on the geodesic as the polygons approach the disk: the inscribed
+/// n-gon's obstacles contain those of the disk of radius r cos(π/n), the circumscribed one's
+/// lie inside those of radius r / cos(π/n), and a taut path's length grows with the radius at
+/// the rate of its turning Θ, so the gap is about r (1/cos(π/n) − cos(π/n)) Θ ≈ r π² Θ / n².
+#[test]
+fn polygon_sandwich_converges_on_the_geodesic() {
+    let grids: [&[[usize; 2]]; 3] = [
+        &[[2, 1], [2, 2], [2, 3], [4, 3], [4, 4], [4, 5], [1, 5]],
+        &[[1, 1], [3, 2], [2, 4], [5, 3], [4, 1]],
+        &[[3, 0], [3, 1], [3, 2], [3, 4], [3, 5]],
+    ];
+    for (case, blocked) in grids.iter().enumerate() {
+        let size = [7, 7];
+        let blocks: Vec<[usize; 4]> = blocked.iter().map(|&[x, y]| [x, y, x + 1, y + 1]).collect();
+        let planner = map(size[0], size[1], 1.0, &blocks);
+        let (s, g, r) = (Point2::new(0.6, 0.6), Point2::new(6.3, 6.2), 0.35);
+        let ours = geodesic(&planner, s, g, r, &GeodesicOptions::default()).unwrap();
+        let mut last_gap = f64::INFINITY;
+        for n in [8, 16, 32, 64] {
+            let lower = polygon_oracle(blocked, size, r, n, false, s, g).unwrap();
+            let upper = polygon_oracle(blocked, size, r, n, true, s, g).unwrap();
+            let a = std::f64::consts::PI / n as f64;
+            let predicted = r * (1.0 / a.cos() - a.cos()) * (ours.turning + 1.0);
+            assert!(
+                lower <= ours.length + 1e-9 && ours.length <= upper + 1e-9,
+                "case {case} n {n}"
+            );
+            assert!(
+                upper - lower <= predicted,
+                "case {case} n {n}: {} > {predicted}",
+                upper - lower
+            );
+            // about a quarter per doubling of n
+            assert!(upper - lower <= 0.3 * last_gap + 1e-9, "case {case} n {n}");
+            eprintln!(
+                "case {case} n {n}: {lower:.6} ≤ {:.6} ≤ {upper:.6}, predicted gap {predicted:.2e}",
+                ours.length
+            );
+            last_gap = upper - lower;
+        }
+        assert!(last_gap < 2e-3 * r, "case {case}: {last_gap}");
+    }
 }
