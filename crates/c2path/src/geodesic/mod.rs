@@ -1,39 +1,8 @@
 //! Measurement: the geodesic, the shortest collision-free path of the robot disk (issue 13).
 //!
-//! The **geodesic** from start to goal is the shortest path of the disk's centre along which
-//! the disk of radius r stays clear of every blocked cell and of the map's outside, ignoring
-//! headings and curvature. No collision-free path is shorter, so a planner's length divided
-//! by it measures how much the planner gives away.
-//!
-//! # Method: the tangent graph
-//! The configuration-space obstacles are the blocked cells grown by r (rounded squares) and
-//! the outside of the map shrunk by r. A shortest path among them is taut: straight segments
-//! tangent to the circles of radius r around the **convex corners** of the blocked region
-//! (lattice points with one of their four cells blocked) and arcs of those circles, each arc
-//! within the circle's free part (see `arcs.rs`). This is the visibility graph of
-//! Lozano-Pérez & Wesley (1979) for curved obstacles, the *tangent graph* of Liu & Arimoto
-//! (1992, "Path planning using a tangent graph for mobile robots among polygonal and curved
-//! obstacles", IJRR 11(4)); with equal radii each pair of circles has two outer and two inner
-//! tangents, and the start and goal two tangents to each circle (`tangent.rs`). A\* with the
-//! straight-line heuristic searches it, making and testing each tangent only when its arc is
-//! first expanded (`search.rs`); the visibility test is [`Obstacles::segment_clear`], exact
-//! up to rounding.
-//!
-//! # Accuracy
-//! The search is exact: the reported length is the length of the shortest tangent path,
-//! computed in closed form. What it is exact *for* is set by the touching tolerance
-//! δ = [`TOUCH_TOLERANCE`] (10⁻⁹ m): write ℓ(ρ) for the length of the shortest path along
-//! which every point of the centre line is at distance ≥ ρ from the obstacles. The circles
-//! have radius r − δ and the tests accept distances ≥ r − 2δ, so
-//!
-//! * `length ≤ ℓ(r − δ) ≤ ℓ(r)`: a **certified lower bound** of every path that the
-//!   project's clearance check calls collision-free (those keep distance ≥ r − δ), because
-//!   every such path can be pulled taut into a path of the graph;
-//! * `length ≥ ℓ(r − 2δ)`: the reported path itself keeps distance ≥ r − 2δ;
-//! * `ℓ(r) ≤ length + error_bound` with `error_bound = 2δ (Θ + 1)` plus rounding, where Θ is
-//!   the path's total turning (its arcs' angles): a taut path's length grows with the radius
-//!   at the rate Θ (dℓ/dρ = Θ, the envelope theorem). This needs the passages the path uses
-//!   to be more than 2δ wider than the robot: one within 2δ of exactly 2r counts as passable.
+//! The method and its accuracy are documented on [`geodesic`]; the files: `arcs.rs` (the
+//! corner circles and their free arcs), `tangent.rs` (the tangents in closed form),
+//! `search.rs` (lazy A\*), `sight.rs` (the quick visibility rejection), `index.rs` (buckets).
 
 mod arcs;
 mod index;
@@ -148,8 +117,8 @@ pub struct GeodesicStats {
 pub struct Geodesic {
     /// Its length (m): a lower bound of every collision-free path's length.
     pub length: f64,
-    /// `length ≤ ℓ(r) ≤ length + error_bound` (m), ℓ(r) the true geodesic (see the module
-    /// documentation for the one degenerate exception).
+    /// `length ≤ ℓ(r) ≤ length + error_bound` (m), ℓ(r) the true geodesic (see [`geodesic`]
+    /// for the derivation and the one degenerate exception).
     pub error_bound: f64,
     /// The robot radius (m) it is for.
     pub robot_radius: f64,
@@ -211,12 +180,47 @@ impl Work {
 
 /// The geodesic from `start` to `goal` for a robot disk of radius `robot_radius` on the map of
 /// `planner`: the shortest path along which the disk clears every blocked cell and stays in
-/// the map (touching counts as clear), ignoring headings and curvature.
+/// the map (touching counts as clear), ignoring headings and curvature. No collision-free path
+/// is shorter, so a planner's length divided by it measures what the planner gives away.
 ///
-/// # Behaviour
-/// Builds the tangent graph of the map's convex corners for radius r − δ and searches it with
-/// A\* (see the [module documentation](self) for the method and its citations). If the
-/// straight segment is clear, that is the answer at once.
+/// # Method: the tangent graph
+/// The configuration-space obstacles are the blocked cells grown by r (rounded squares) and
+/// the outside of the map shrunk by r. A shortest path among them is taut: straight segments
+/// tangent to the circles of radius r around the **convex corners** of the blocked region
+/// (lattice points with exactly one of their four cells blocked) and arcs of those circles,
+/// each within the circle's *free arc* (the part of the quarter circle facing away from the
+/// corner's cell that keeps distance r from every other cell and from the map's outside).
+/// This is the visibility graph of Lozano-Pérez & Wesley (1979, "An algorithm for planning
+/// collision-free paths among polyhedral obstacles", CACM 22(10)) for curved obstacles: the
+/// *tangent graph* of Liu & Arimoto (1992, "Path planning using a tangent graph for mobile
+/// robots among polygonal and curved obstacles", IJRR 11(4)). With equal radii each pair of
+/// circles has two outer and two inner tangents, and the start and goal two tangents to each
+/// circle, all in closed form. A\* with the straight-line heuristic searches it; the tangents
+/// leaving an arc are made and tested when the arc is first expanded, only in the directions
+/// the arc can turn into and, once a path to the goal of length U is known, only those that
+/// can lie on a path shorter than U. A tangent is tested first by a walk over the grid cells
+/// that lie wholly inside the grown obstacles (from an exact distance transform) and then, if
+/// that cannot reject it, by the exact [`Obstacles::segment_clear`].
+///
+/// # Accuracy
+/// The search is exact and every length is a closed form, so what remains is the touching
+/// tolerance δ = [`TOUCH_TOLERANCE`] (10⁻⁹ m) and rounding. Write ℓ(ρ) for the length of the
+/// shortest path whose every point is at distance ≥ ρ from the obstacles (ℓ(r) is the true
+/// geodesic). The circles have radius r − δ and the tests accept distances ≥ r − 2δ, so:
+///
+/// * `length ≤ ℓ(r − δ) ≤ ℓ(r)`: every path the project's clearance check calls collision-free
+///   keeps distance ≥ r − δ and pulls taut into a path of the graph, so `length` is a
+///   **certified lower bound** of all of them;
+/// * `length ≥ ℓ(r − 2δ)`: the reported path keeps distance ≥ r − 2δ;
+/// * `ℓ(r) ≤ length + error_bound`, `error_bound = 2δ (Θ + 1)` plus rounding (about 10⁻⁸ m),
+///   Θ the path's total turning: a taut path's length grows with the radius at the rate of its
+///   turning, dℓ/dρ = Θ (the envelope theorem). This needs the passages on the path to be more
+///   than 2δ wider than the robot; one narrower than 2r by less than 2δ counts as passable.
+///
+/// Replacing the disk by an inscribed regular n-gon instead (a polygonal visibility graph)
+/// would give a lower bound with error about r (1 − cos(π/n)) Θ, 2·10⁻⁴ m per radian of turning
+/// at n = 64 and r = 0.2 m, with n/4 graph nodes per corner; the tangent graph has one per free
+/// arc and an error of 10⁻⁸ m.
 ///
 /// # Arguments
 /// * `planner` – the map and its obstacle structure ([`Planner::new`]); reuse it across queries.
