@@ -212,10 +212,11 @@ impl Work {
 ///   keeps distance ≥ r − δ and pulls taut into a path of the graph, so `length` is a
 ///   **certified lower bound** of all of them;
 /// * `length ≥ ℓ(r − 2δ)`: the reported path keeps distance ≥ r − 2δ;
-/// * `ℓ(r) ≤ length + error_bound`, `error_bound = 2δ (Θ + 1)` plus rounding (about 10⁻⁸ m),
-///   Θ the path's total turning: a taut path's length grows with the radius at the rate of its
-///   turning, dℓ/dρ = Θ (the envelope theorem). This needs the passages on the path to be more
-///   than 2δ wider than the robot; one narrower than 2r by less than 2δ counts as passable.
+/// * `ℓ(r) ≤ length + error_bound`, `error_bound = δ (2Θ + 2 + arcs)` plus rounding (about
+///   10⁻⁸ m), Θ the path's total turning: a taut path's length grows with the radius at the
+///   rate of its turning, dℓ/dρ = Θ (the envelope theorem), and each arc's ends may lie δ/2
+///   outside its free part. This needs the passages on the path to be more than 2δ wider than
+///   the robot; one narrower than 2r by less than 2δ counts as passable.
 ///
 /// Replacing the disk by an inscribed regular n-gon instead (a polygonal visibility graph)
 /// would give a lower bound with error about r (1 − cos(π/n)) Θ, 2·10⁻⁴ m per radian of turning
@@ -331,8 +332,8 @@ pub fn geodesic(
     stats.exact_tests = counters.exact_tests;
     stats.edges = counters.edges;
     stats.work = work.used;
-    let steps = steps?;
-    Ok(assemble(&graph, &steps, robot_radius, scale, stats))
+    let (length, steps) = steps?;
+    Ok(assemble(&graph, length, &steps, robot_radius, scale, stats))
 }
 
 /// The largest |coordinate| of the map's corners (m), for rounding bounds.
@@ -381,9 +382,14 @@ fn build<'a>(
     })
 }
 
-/// The [`Geodesic`] of the arcs `steps` of the shortest path.
+/// The [`Geodesic`] of length `length` (the search's) wrapping the arcs `steps`.
+///
+/// The path is drawn through the arcs' ends clamped into their free parts, which may move a
+/// tangent's end by the angular tolerance (δ/2 of distance): the drawn path's length is within
+/// δ per arc of `length`.
 fn assemble(
     graph: &Graph<'_>,
+    length: f64,
     steps: &[search::Step],
     robot_radius: f64,
     scale: f64,
@@ -392,12 +398,10 @@ fn assemble(
     let r = graph.r;
     let mut path = vec![graph.start];
     let mut arcs = Vec::new();
-    let mut length = 0.0;
     let mut turning = 0.0;
     for s in steps {
         let arc = &graph.arcs[s.arc as usize];
         let (a, b) = (arc.point(r, s.arrive), arc.point(r, s.depart));
-        length += (a - path[path.len() - 1]).norm();
         let sweep = match s.turn {
             Turn::Left => (s.depart - s.arrive).max(0.0),
             Turn::Right => (s.depart - s.arrive).min(0.0),
@@ -412,18 +416,16 @@ fn assemble(
                 sweep,
             });
             path.push(b);
-            length += r * sweep.abs();
             turning += sweep.abs();
         }
     }
-    length += (graph.goal - path[path.len() - 1]).norm();
     path.push(graph.goal);
     // rounding: each vertex is within a few ulps of the coordinates' scale
     let rounding =
         path.len() as f64 * 16.0 * f64::EPSILON * (scale + r) + 4.0 * f64::EPSILON * length;
     Geodesic {
         length,
-        error_bound: 2.0 * TOUCH_TOLERANCE * (turning + 1.0) + rounding,
+        error_bound: TOUCH_TOLERANCE * (2.0 * turning + 2.0 + arcs.len() as f64) + rounding,
         robot_radius,
         path,
         arcs,

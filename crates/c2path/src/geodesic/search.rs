@@ -277,14 +277,19 @@ impl Graph<'_> {
         Ok(edges)
     }
 
-    /// The shortest path from the start to the goal: the arcs it wraps, in order (none for
-    /// the straight segment).
+    /// The shortest path from the start to the goal: its length (the sum of the closed-form
+    /// tangent lengths and arc lengths) and the arcs it wraps, in order (none for the straight
+    /// segment).
     ///
     /// # Errors
     /// [`Error::NoPath`] if the goal is not reachable; the budget's error if `work` runs out.
-    pub(crate) fn shortest(&self, work: &mut Work, counters: &mut Counters) -> Result<Vec<Step>> {
+    pub(crate) fn shortest(
+        &self,
+        work: &mut Work,
+        counters: &mut Counters,
+    ) -> Result<(f64, Vec<Step>)> {
         if self.visible(self.start, self.goal, work, counters)? {
-            return Ok(Vec::new());
+            return Ok(((self.goal - self.start).norm(), Vec::new()));
         }
         let n = self.arcs.len();
         let r = self.r;
@@ -409,7 +414,7 @@ impl Graph<'_> {
             id = s.parent;
         }
         steps.reverse();
-        Ok(steps)
+        Ok((upper, steps))
     }
 }
 

@@ -45,6 +45,18 @@ fn assert_clear(planner: &Planner, g: &Geodesic) {
             planner.obstacles().segment_distance(w[0], w[1])
         );
     }
+    // the drawn path (segments and arcs) is as long as reported, within the bound
+    let mut drawn: f64 = g.arcs.iter().map(|a| a.radius * a.sweep.abs()).sum();
+    for (i, w) in g.path.windows(2).enumerate() {
+        if !g.arcs.iter().any(|a| a.from == i) {
+            drawn += (w[1] - w[0]).norm();
+        }
+    }
+    assert!(
+        (drawn - g.length).abs() <= g.error_bound,
+        "{drawn} vs {}",
+        g.length
+    );
     let chords: f64 = poly.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
     assert!(
         chords <= g.length + 1e-9 && chords >= g.length - 1e-5,
