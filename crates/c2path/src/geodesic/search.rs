@@ -301,12 +301,13 @@ impl Graph<'_> {
         let mut heap = BinaryHeap::new();
         let mut upper = f64::INFINITY;
         let mut best: Option<u32> = None;
-        // (angle a, cost g) at (arc, turn) is dominated by an expanded arrival that can follow
-        // the arc to a at no greater cost
+        // (angle a, cost g) at (arc, turn) is dominated by an expanded arrival no later along
+        // the arc that can follow it to a at no greater cost (exactly: every departure a can
+        // take, the other can)
         let dominated = |list: &[(f64, f64)], turn: Turn, a: f64, g: f64| {
             list.iter().any(|&(a0, g0)| {
                 let sweep = turn.sign() * (a - a0);
-                sweep >= -tol && g0 + r * sweep.max(0.0) <= g
+                sweep >= 0.0 && g0 + r * sweep <= g
             })
         };
         let start = State {
