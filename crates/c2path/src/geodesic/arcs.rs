@@ -32,6 +32,8 @@ pub(crate) struct CornerArc {
     first: Vector2<f64>,
     last: Vector2<f64>,
     mid: Vector2<f64>,
+    /// The cosine and sine of half the arc's angle.
+    half: (f64, f64),
 }
 
 impl CornerArc {
@@ -47,6 +49,7 @@ impl CornerArc {
             first: unit(q + lo),
             last: unit(q + hi),
             mid: unit(q + 0.5 * (lo + hi)),
+            half: (0.5 * (hi - lo)).sin_cos(),
         }
     }
 
@@ -80,14 +83,16 @@ impl CornerArc {
     /// True if some direction of this arc, turned by half a turn when `opposite`, lies
     /// within `tolerance` (rad) of `other`'s arc: the tangents between two equal circles have
     /// the same normal at both ends (outer) or opposite ones (inner).
+    ///
+    /// In closed form: the angle between the arcs' middles is at most the sum A of their half
+    /// angles plus the tolerance t, i.e. the middles' dot product is at least cos(A + t), which
+    /// is at least cos A − t sin A − t² (both half angles are at most π/4, so A + t < π).
     pub(crate) fn faces(&self, other: &CornerArc, opposite: bool, tolerance: f64) -> bool {
-        let turn = if opposite { std::f64::consts::PI } else { 0.0 };
-        let gap = other.absolute(0.5 * (other.lo + other.hi))
-            - self.absolute(0.5 * (self.lo + self.hi))
-            - turn;
-        let gap = (gap + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
-            - std::f64::consts::PI;
-        gap.abs() <= 0.5 * (self.hi - self.lo + other.hi - other.lo) + tolerance
+        let dot = self.mid.dot(&other.mid);
+        let dot = if opposite { -dot } else { dot };
+        let ((s1, c1), (s2, c2)) = (self.half, other.half);
+        let (cos_a, sin_a) = (c1 * c2 - s1 * s2, s1 * c2 + c1 * s2);
+        dot >= cos_a - tolerance * sin_a - tolerance * tolerance
     }
 
     /// The relative angle of the unit vector `n`, clamped into `[lo, hi]`.
@@ -263,13 +268,7 @@ mod tests {
     /// 0.1° away from the arcs' ends.
     #[test]
     fn free_arcs_match_sampled_distances() {
-        let mut seed = 0xD1B5_4A32_D192_ED03u64;
-        let mut next = move || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = super::super::tests::uniform(0xD1B5_4A32_D192_ED03);
         for case in 0..30 {
             let (w, h) = (4 + (next() * 8.0) as usize, 4 + (next() * 8.0) as usize);
             let res = 0.05 + next() * 0.2;

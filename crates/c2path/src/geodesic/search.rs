@@ -12,14 +12,14 @@
 use std::cell::OnceCell;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
-use std::f64::consts::{FRAC_PI_2, PI, SQRT_2};
+use std::f64::consts::{FRAC_PI_2, SQRT_2};
 
-use nalgebra::Point2;
+use nalgebra::{Point2, Vector2};
 
 use super::Work;
 use super::arcs::CornerArc;
 use super::index::{Buckets, Rect};
-use super::sight::DeepCells;
+use super::sight::{DeepCells, Recent};
 use super::tangent::{Disc, Tangent, Turn, tangent};
 use crate::clearance::{Obstacles, TOUCH_TOLERANCE};
 use crate::error::{Error, Result};
@@ -118,8 +118,8 @@ impl Graph<'_> {
     /// be kept).
     fn visible(
         &self,
-        a: Point2<f64>,
-        b: Point2<f64>,
+        [a, b]: [Point2<f64>; 2],
+        recent: &mut Recent,
         work: &mut Work,
         counters: &mut Counters,
     ) -> Result<bool> {
@@ -133,7 +133,7 @@ impl Graph<'_> {
         }
         if let Some(deep) = self.deep.get() {
             let mut walked = 0;
-            let blocked = deep.blocks(a, b, &mut walked);
+            let blocked = deep.blocks(a, b, recent, &mut walked);
             counters.walked += walked;
             work.spend(walked)?;
             if blocked {
@@ -182,12 +182,15 @@ impl Graph<'_> {
         counters: &mut Counters,
     ) -> Result<Vec<Edge>> {
         let mut edges = Vec::new();
+        let mut recent = Recent::default();
         let centre = self.disc(source, turn).centre;
         let r = self.r;
         // to the goal
         if let Some(t) = self.arc_tangent(source, turn, GOAL, Turn::Left) {
             counters.candidates += 1;
-            if g_low + t.length < upper && self.visible(t.from, t.to, work, counters)? {
+            if g_low + t.length < upper
+                && self.visible([t.from, t.to], &mut recent, work, counters)?
+            {
                 edges.push(Edge {
                     target: GOAL,
                     turn: Turn::Left,
@@ -213,12 +216,13 @@ impl Graph<'_> {
             ]
         };
         // the directions the path can leave in: the arc's tangent directions
-        let cone = match source {
+        let cones = match source {
             START => None,
             k => {
                 let arc = &self.arcs[k as usize];
                 let mid = arc.absolute(0.5 * (arc.lo + arc.hi)) + turn.sign() * FRAC_PI_2;
-                Some((mid, 0.5 * (arc.hi - arc.lo) + self.tolerance))
+                let half = 0.5 * (arc.hi - arc.lo) + 2.0 * self.tolerance;
+                Some(Cones::new(arc.centre, mid, half, r))
             }
         };
         let source_arc = self.arcs.get(source as usize);
@@ -229,9 +233,11 @@ impl Graph<'_> {
                 if items.is_empty() {
                     continue;
                 }
-                if let Some((mid, half)) = cone
-                    && !in_cone(centre, self.buckets.bucket_box(bx, by), mid, half, 2.0 * r)
-                {
+                let (outer, inner) = match &cones {
+                    Some(c) => c.meet(self.buckets.bucket_box(bx, by)),
+                    None => (true, true),
+                };
+                if !outer && !inner {
                     continue;
                 }
                 work.spend(items.len())?;
@@ -240,11 +246,22 @@ impl Graph<'_> {
                         continue;
                     }
                     let cm = self.arcs[m as usize].centre;
-                    let reach = (cm - centre).norm() + (cm - self.goal).norm();
-                    if g_low + reach - 3.0 * r >= upper {
-                        continue;
+                    if upper.is_finite() {
+                        let reach = (cm - centre).norm() + (cm - self.goal).norm();
+                        if g_low + reach - 3.0 * r >= upper {
+                            continue;
+                        }
                     }
                     for to_turn in Turn::BOTH {
+                        let same = to_turn == turn;
+                        if !(if same { outer } else { inner }) {
+                            continue;
+                        }
+                        if let Some(c) = &cones
+                            && !c.admits(cm - centre, same)
+                        {
+                            continue;
+                        }
                         if let Some(arc) = source_arc {
                             let target = &self.arcs[m as usize];
                             if !arc.faces(target, to_turn != turn, 4.0 * self.tolerance) {
@@ -259,7 +276,7 @@ impl Graph<'_> {
                         if g_low + t.length + h >= upper {
                             continue;
                         }
-                        if self.visible(t.from, t.to, work, counters)? {
+                        if self.visible([t.from, t.to], &mut recent, work, counters)? {
                             edges.push(Edge {
                                 target: m,
                                 turn: to_turn,
@@ -288,7 +305,8 @@ impl Graph<'_> {
         work: &mut Work,
         counters: &mut Counters,
     ) -> Result<(f64, Vec<Step>)> {
-        if self.visible(self.start, self.goal, work, counters)? {
+        let mut recent = Recent::default();
+        if self.visible([self.start, self.goal], &mut recent, work, counters)? {
             return Ok(((self.goal - self.start).norm(), Vec::new()));
         }
         let n = self.arcs.len();
@@ -424,34 +442,149 @@ fn heap_key(f: f64) -> u64 {
     f.max(0.0).to_bits()
 }
 
-/// True if box `b` may hold a point whose direction from `c` is within `half` (+ the widening
-/// of inner tangents, asin(`inner`/distance)) of `mid`.
-fn in_cone(c: Point2<f64>, b: Rect, mid: f64, half: f64, inner: f64) -> bool {
-    let dx = (b[0] - c.x).max(c.x - b[2]).max(0.0);
-    let dy = (b[1] - c.y).max(c.y - b[3]).max(0.0);
-    let dmin = dx.hypot(dy);
-    if dmin <= inner {
-        return true;
+/// The directions within `half` (< π/2) of a middle direction, from an apex: a convex wedge.
+#[derive(Debug, Clone, Copy)]
+struct Wedge {
+    apex: Point2<f64>,
+    /// The clockwise and the counter-clockwise boundary's unit vectors.
+    lo: Vector2<f64>,
+    hi: Vector2<f64>,
+}
+
+impl Wedge {
+    /// The wedge of the directions within `half` of angle `mid` (rad) at `apex`; `None` (every
+    /// direction) if `half` ≥ π/2.
+    fn new(apex: Point2<f64>, mid: f64, half: f64) -> Option<Wedge> {
+        let unit = |a: f64| Vector2::new(a.cos(), a.sin());
+        (half < FRAC_PI_2).then(|| Wedge {
+            apex,
+            lo: unit(mid - half),
+            hi: unit(mid + half),
+        })
     }
-    let half = half + (inner / dmin).asin();
-    if half >= PI {
-        return true;
+
+    /// True if the direction of `v` lies in the wedge.
+    fn contains(&self, v: Vector2<f64>) -> bool {
+        self.lo.perp(&v) >= 0.0 && v.perp(&self.hi) >= 0.0
     }
-    // the box's angular extent from c lies between its corners' directions (it does not
-    // contain c); a box across the backward ray has corners more than π apart
-    let rel = |x: f64, y: f64| {
-        let a = (y - c.y).atan2(x - c.x) - mid;
-        (a + PI).rem_euclid(2.0 * PI) - PI
-    };
-    let clamp = |v: f64| v.clamp(-1e300, 1e300);
-    let (x0, y0, x1, y1) = (clamp(b[0]), clamp(b[1]), clamp(b[2]), clamp(b[3]));
-    let corners = [rel(x0, y0), rel(x1, y0), rel(x1, y1), rel(x0, y1)];
-    let lo = corners.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = corners.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    if hi - lo > PI {
-        // across the back: the extent is [hi, π] ∪ [−π, lo]
-        hi <= half || lo >= -half
-    } else {
-        hi >= -half && lo <= half
+
+    /// True if box `b` meets the wedge: no separating axis among the wedge's two boundary
+    /// normals and the box's two (the separating axis theorem for convex polygons).
+    fn meets(&self, b: Rect) -> bool {
+        let big = |v: f64| v.clamp(-1e300, 1e300);
+        let (x0, y0) = (big(b[0]) - self.apex.x, big(b[1]) - self.apex.y);
+        let (x1, y1) = (big(b[2]) - self.apex.x, big(b[3]) - self.apex.y);
+        let corners = [(x0, y0), (x1, y0), (x1, y1), (x0, y1)];
+        let cross = |u: Vector2<f64>, (x, y): (f64, f64)| u.x * y - u.y * x;
+        if corners.iter().all(|&p| cross(self.lo, p) < 0.0)
+            || corners.iter().all(|&p| cross(self.hi, p) > 0.0)
+        {
+            return false;
+        }
+        // the wedge's extent along x and y: one-sided where both boundaries point one way
+        let (lo, hi) = (self.lo, self.hi);
+        let apart_x =
+            (lo.x >= 0.0 && hi.x >= 0.0 && x1 < 0.0) || (lo.x <= 0.0 && hi.x <= 0.0 && x0 > 0.0);
+        let apart_y =
+            (lo.y >= 0.0 && hi.y >= 0.0 && y1 < 0.0) || (lo.y <= 0.0 && hi.y <= 0.0 && y0 > 0.0);
+        !(apart_x || apart_y)
+    }
+}
+
+/// The wedges of one arc's tangent directions (`mid` ± `half`, rad) at its centre `c`: the
+/// outer tangents' targets lie in it exactly; an inner tangent's target at distance D lies
+/// within asin(2r/D) more, so three wider wedges serve targets beyond 16r, 8r and 4r (nearer
+/// ones are all kept).
+#[derive(Debug, Clone, Copy)]
+struct Cones {
+    apex: Point2<f64>,
+    outer: Option<Wedge>,
+    inner: [(f64, Option<Wedge>); 3],
+}
+
+impl Cones {
+    fn new(c: Point2<f64>, mid: f64, half: f64, r: f64) -> Cones {
+        let band = |k: f64| (k * r, Wedge::new(c, mid, half + (2.0 / k).asin()));
+        Cones {
+            apex: c,
+            outer: Wedge::new(c, mid, half),
+            inner: [band(16.0), band(8.0), band(4.0)],
+        }
+    }
+
+    /// Whether a target centre at `v` from the apex may be reached by an outer (`outer`) or
+    /// an inner tangent.
+    fn admits(&self, v: Vector2<f64>, outer: bool) -> bool {
+        if outer {
+            return self.outer.is_none_or(|w| w.contains(v));
+        }
+        let d2 = v.norm_squared();
+        match self.inner.iter().find(|(d, _)| d2 >= d * d) {
+            Some((_, wedge)) => wedge.is_none_or(|w| w.contains(v)),
+            None => true,
+        }
+    }
+
+    /// Whether box `b` may hold targets of outer and of inner tangents.
+    fn meet(&self, b: Rect) -> (bool, bool) {
+        let outer = self.outer.is_none_or(|w| w.meets(b));
+        let dmin = super::index::rect_distance(self.apex, &b);
+        let inner = match self.inner.iter().find(|(d, _)| dmin >= *d) {
+            Some((_, wedge)) => wedge.is_none_or(|w| w.meets(b)),
+            None => true,
+        };
+        (outer, inner)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::tests::uniform;
+    use super::*;
+
+    /// A wedge meets every box that holds one of its points (sampled on a 24 × 24 grid), and
+    /// no box clearly outside it (a box of side ≤ 1 seen from more than 2 away spans less than
+    /// ±0.36 rad around its centre's direction).
+    #[test]
+    fn wedge_meets_the_boxes_it_overlaps() {
+        let mut next = uniform(0x5851_F42D_4C95_7F2D);
+        for _ in 0..3000 {
+            let apex = Point2::new(next() * 4.0 - 2.0, next() * 4.0 - 2.0);
+            let (mid, half) = (next() * 7.0 - 3.5, next() * 1.5);
+            let w = Wedge::new(apex, mid, half).unwrap();
+            let (x, y, sx, sy) = (next() * 6.0 - 3.0, next() * 6.0 - 3.0, next(), next());
+            let b = [x, y, x + sx, y + sy];
+            let inside = |n: usize| {
+                (0..=n).any(|i| {
+                    (0..=n).any(|j| {
+                        let p = Point2::new(
+                            b[0] + sx * i as f64 / n as f64,
+                            b[1] + sy * j as f64 / n as f64,
+                        );
+                        let v = p - apex;
+                        let a = v.y.atan2(v.x) - mid;
+                        let a = (a + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
+                            - std::f64::consts::PI;
+                        a.abs() <= half || v.norm() == 0.0
+                    })
+                })
+            };
+            if inside(24) {
+                assert!(w.meets(b), "{apex:?} {mid} {half} {b:?}");
+            } else {
+                let centre = Point2::new(x + 0.5 * sx, y + 0.5 * sy);
+                let v = centre - apex;
+                let a = v.y.atan2(v.x) - mid;
+                let a = (a + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
+                    - std::f64::consts::PI;
+                if a.abs() > half + 0.4 && v.norm() > 2.0 {
+                    assert!(!w.meets(b), "{apex:?} {mid} {half} {b:?}");
+                }
+            }
+        }
+        // a border bucket reaching to infinity
+        let w = Wedge::new(Point2::origin(), 0.0, 0.1).unwrap();
+        assert!(w.meets([5.0, f64::NEG_INFINITY, f64::INFINITY, -0.1]));
+        assert!(!w.meets([f64::NEG_INFINITY, f64::NEG_INFINITY, -1.0, f64::INFINITY]));
     }
 }

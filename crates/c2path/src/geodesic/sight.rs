@@ -68,9 +68,17 @@ impl DeepCells {
         }
     }
 
-    /// True if the segment `ab` provably meets a deep cell, and so collides. `steps` counts
-    /// the cells walked.
-    pub(crate) fn blocks(&self, a: Point2<f64>, b: Point2<f64>, steps: &mut usize) -> bool {
+    /// True if the segment `ab` provably meets a deep cell, and so collides. The cells in
+    /// `recent` (deep cells that stopped recent segments: tangents from one arc often meet the
+    /// same wall) are tried before the walk, which adds the one it stops at. `steps` counts the
+    /// cells tried.
+    pub(crate) fn blocks(
+        &self,
+        a: Point2<f64>,
+        b: Point2<f64>,
+        recent: &mut Recent,
+        steps: &mut usize,
+    ) -> bool {
         let to_cells = |p: Point2<f64>| {
             (
                 (p.x - self.origin.x) / self.res,
@@ -84,6 +92,12 @@ impl DeepCells {
             || !(x0 < wf && y0 < hf && x1 < wf && y1 < hf)
         {
             return false;
+        }
+        for &(ix, iy) in &recent.cells[..recent.len] {
+            *steps += 1;
+            if meets_box(x0, y0, x1, y1, ix, iy) {
+                return true;
+            }
         }
         let (mut ix, mut iy) = (x0 as usize, y0 as usize);
         let (jx, jy) = (x1 as usize, y1 as usize);
@@ -103,6 +117,7 @@ impl DeepCells {
         for _ in 0..limit {
             *steps += 1;
             if self.deep[iy * self.w + ix] && meets_box(x0, y0, x1, y1, ix, iy) {
+                recent.add((ix, iy));
                 return true;
             }
             if (ix, iy) == (jx, jy) {
@@ -125,6 +140,28 @@ impl DeepCells {
             }
         }
         false
+    }
+}
+
+/// The deep cells (ring coordinates) that stopped the latest segments, most recent last.
+#[derive(Debug, Default)]
+pub(crate) struct Recent {
+    cells: [(usize, usize); RECENT],
+    len: usize,
+}
+
+/// How many deep cells a [`Recent`] keeps.
+const RECENT: usize = 6;
+
+impl Recent {
+    /// Keeps `cell`, dropping the oldest one when full.
+    fn add(&mut self, cell: (usize, usize)) {
+        if self.len == RECENT {
+            self.cells.copy_within(1..RECENT, 0);
+            self.len -= 1;
+        }
+        self.cells[self.len] = cell;
+        self.len += 1;
     }
 }
 
@@ -240,13 +277,14 @@ mod tests {
             }
         }
         let mut steps = 0;
+        let mut recent = Recent::default();
         let at = |ix: f64, iy: f64| Point2::new(-1.0 + 0.5 * ix, 2.0 + 0.5 * iy);
         // through the blocked cell, and through its deep neighbourhood
-        assert!(deep.blocks(at(3.5, 5.5), at(9.5, 5.5), &mut steps));
-        assert!(deep.blocks(at(3.5, 4.5), at(9.5, 4.6), &mut steps));
+        assert!(deep.blocks(at(3.5, 5.5), at(9.5, 5.5), &mut recent, &mut steps));
+        assert!(deep.blocks(at(3.5, 4.5), at(9.5, 4.6), &mut recent, &mut steps));
         // two rows away from it, and away from the border
-        assert!(!deep.blocks(at(1.5, 7.5), at(9.5, 7.9), &mut steps));
-        assert!(!deep.blocks(at(2.5, 1.1), at(9.5, 3.9), &mut steps));
+        assert!(!deep.blocks(at(1.5, 7.5), at(9.5, 7.9), &mut recent, &mut steps));
+        assert!(!deep.blocks(at(2.5, 1.1), at(9.5, 3.9), &mut recent, &mut steps));
         assert!(steps > 0);
     }
 }

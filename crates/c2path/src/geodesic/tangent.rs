@@ -180,13 +180,8 @@ mod tests {
 
     #[test]
     fn every_sign_combination_is_tangent() {
-        let mut seed = 0x2545_F491_4F6C_DD1Du64;
-        let mut next = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 * 10.0 - 5.0
-        };
+        let mut uniform = super::super::tests::uniform(0x2545_F491_4F6C_DD1D);
+        let mut next = move || uniform() * 10.0 - 5.0;
         for _ in 0..500 {
             let (ax, ay, bx, by) = (next(), next(), next(), next());
             let r = next().abs() / 5.0 + 0.01;

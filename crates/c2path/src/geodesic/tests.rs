@@ -3,6 +3,17 @@
 use super::*;
 use crate::map::Occupancy;
 
+/// A fixed stream of uniform numbers in [0, 1) (xorshift64), for the randomised tests of
+/// every file of the module.
+pub(super) fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+    move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
 /// Rotates `v` by `a` (rad).
 fn rotate(v: Vector2<f64>, a: f64) -> Vector2<f64> {
     let (s, c) = a.sin_cos();
@@ -333,13 +344,7 @@ fn polygon_oracle(
 /// circumscribed 16-gon's; it is unreachable only when the circumscribed one is.
 #[test]
 fn between_inscribed_and_circumscribed_polygons() {
-    let mut seed = 0x9E37_79B9_7F4A_7C15u64;
-    let mut next = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut next = uniform(0x9E37_79B9_7F4A_7C15);
     let n = 16;
     let (mut compared, mut unreachable, mut worst_gap) = (0, 0, 0.0f64);
     for case in 0..40 {
