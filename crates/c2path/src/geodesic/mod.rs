@@ -242,10 +242,13 @@ impl Work {
 ///
 /// # Performance
 /// Building the graph is O(corners · rectangles within 2r of a corner). The search expands
-/// each free arc at most a few times and tests the tangents of an expanded arc once, pruned by
-/// direction (only tangents the arc can turn into) and, once a path to the goal is known, by
-/// length. On the project's maps (≤ 8 000 corners) a query takes milliseconds to about a
-/// second; `stats` says where the time went.
+/// each free arc at most a few times and makes the tangents of an expanded arc once. Release
+/// build, one shared core, random queries:
+/// * the bundled maze: 0.4 ms;
+/// * the ROS, MovingAI and Bench-MR maps: 0.1–100 ms;
+/// * maze512 (8 000 corners, paths up to 4 km): 0.6 s, at most 2 s.
+///
+/// `stats` says where the time went; `docs/geodesic.md` has the table.
 ///
 /// ```
 /// use c2path::nalgebra::Point2;
