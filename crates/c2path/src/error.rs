@@ -113,6 +113,15 @@ pub enum Error {
     /// A smoothing method name that is not known.
     #[error("unknown method `{0}` (expected one of: {1})")]
     UnknownMethod(String, &'static str),
+    /// A computation needed more work than its budget allows (it stopped instead of
+    /// answering: a budget is never a reason for a wrong answer).
+    #[error("{task} needs more than its budget of {budget} work units")]
+    BudgetExceeded {
+        /// What ran out.
+        task: &'static str,
+        /// The budget.
+        budget: usize,
+    },
     /// The anchors given to the spline fit are unusable.
     #[error("bad anchors: {reason}")]
     BadAnchors {
@@ -125,7 +134,7 @@ impl Error {
     /// A stable, machine-readable name of the variant, in kebab case: `"non-finite"`,
     /// `"out-of-range"`, `"outside-map"`, `"blocked"`, `"in-collision"`, `"no-path"`,
     /// `"start-equals-goal"`, `"map-too-large"`, `"empty-map"`, `"bad-map"`,
-    /// `"unknown-method"`, `"bad-anchors"`.
+    /// `"unknown-method"`, `"budget-exceeded"`, `"bad-anchors"`.
     ///
     /// The skins use it instead of matching on variants: the browser binding's `Error.kind`,
     /// the Python package's `Error.kind`, the JSON of a failed plan. A name never changes once
@@ -143,6 +152,7 @@ impl Error {
             Error::EmptyMap { .. } => "empty-map",
             Error::BadMap { .. } => "bad-map",
             Error::UnknownMethod(..) => "unknown-method",
+            Error::BudgetExceeded { .. } => "budget-exceeded",
             Error::BadAnchors { .. } => "bad-anchors",
         }
     }

@@ -189,7 +189,10 @@ fn slide(path: &mut Vec<(Point2<f64>, f64)>, fresh: &mut Vec<bool>, clear: &Clea
 /// segments, a quarter of the shorter segment away (at most ρ): the polyline is unchanged
 /// (so still clear), and the next slides round the corner with three vertices instead of
 /// one. Returns whether any vertex was split.
-fn split(path: &[(Point2<f64>, f64)], clear: &Clear) -> Option<(Vec<(Point2<f64>, f64)>, Vec<bool>)> {
+fn split(
+    path: &[(Point2<f64>, f64)],
+    clear: &Clear,
+) -> Option<(Vec<(Point2<f64>, f64)>, Vec<bool>)> {
     let mut out = Vec::with_capacity(3 * path.len());
     let mut fresh = Vec::with_capacity(3 * path.len());
     out.push(path[0]);
@@ -267,6 +270,9 @@ mod tests {
         let geodesic = 2.0 * (tangent + rho * arc) + 0.4;
         let got = length(&taut);
         assert!(got >= geodesic - 1e-6, "{got} < {geodesic}");
-        assert!(got <= geodesic + 0.01 * rho, "{got} vs {geodesic}: {taut:?}");
+        assert!(
+            got <= geodesic + 0.01 * rho,
+            "{got} vs {geodesic}: {taut:?}"
+        );
     }
 }
