@@ -11,13 +11,13 @@ use c2path::{
     Error, Geodesic, GeodesicOptions, Method, OccupancyGrid, PlanOptions, Planner, Pose,
     TOUCH_TOLERANCE, Thresholds, geodesic, load_image, load_movingai_map, load_ros_map,
 };
-use c2path_suite::{asset, data, xorshift};
+use c2path_suite::{asset, data};
 use cpu_time::ThreadTime;
 
 /// A fixed stream of uniform numbers in [0, 1), so the queries are the same on every run.
 fn uniform(seed: u64) -> impl FnMut() -> f64 {
-    let mut next = xorshift(seed);
-    move || (next() >> 11) as f64 / (1u64 << 53) as f64
+    let mut rng = fastrand::Rng::with_seed(seed);
+    move || rng.f64()
 }
 
 /// A random position where the disk of radius `r` is clear.
@@ -187,7 +187,7 @@ fn timing_on_the_bench_mr_maps() {
 fn below_every_certified_plan(name: &str, grid: OccupancyGrid, queries: usize, seed: u64) {
     let planner = Planner::new(grid);
     let options = PlanOptions::default();
-    let r = options.get_robot_radius();
+    let r = options.robot_radius();
     let mut rng = uniform(seed);
     let (mut compared, mut ratios) = (0, Vec::new());
     for _ in 0..queries {
@@ -203,7 +203,7 @@ fn below_every_certified_plan(name: &str, grid: OccupancyGrid, queries: usize, s
         );
         let geo = geodesic(&planner, s, t, r, &GeodesicOptions::default());
         for method in Method::ALL {
-            let Ok(plan) = planner.plan(a, b, &options.clone().method(method)) else {
+            let Ok(plan) = planner.plan(a, b, &options.clone().with_method(method)) else {
                 continue;
             };
             if !plan.clearance.collision_free {

@@ -1,7 +1,9 @@
 //! The pipeline on the bundled maze with the paper's Table I settings.
 
 use c2path::nalgebra::Point2;
-use c2path::{ArcLengthTable, DEFAULT_ACCURACY, Method, PlanOptions, Planner, Pose, Spline};
+use c2path::{
+    ArcLengthTable, DEFAULT_ACCURACY, MAX_SAMPLE_TURN, Method, PlanOptions, Planner, Pose, Spline,
+};
 
 fn maze() -> (Planner, Vec<(Pose, Pose)>) {
     let (grid, poses) = c2path_suite::maze();
@@ -107,23 +109,46 @@ fn regression_keeps_a_subsequence_with_long_hops() {
 fn samples_cover_the_curve_at_the_requested_step() {
     let (planner, settings) = maze();
     let (start, goal) = settings[1];
+    let step = 0.05;
     let plan = planner
-        .plan(start, goal, &PlanOptions::default().with_sample_step(0.05))
+        .plan(start, goal, &PlanOptions::default().with_sample_step(step))
         .unwrap();
     let n = plan.samples.len();
-    assert_eq!(n, (plan.length / 0.05).floor() as usize + 2);
-    for (i, s) in plan.samples[..n - 1].iter().enumerate() {
-        assert!((s.s - 0.05 * i as f64).abs() < 1e-12);
+    // Every multiple of the step is a sample, exactly.
+    let regular: Vec<f64> = plan
+        .samples
+        .iter()
+        .map(|p| p.s)
+        .filter(|s| (s / step - (s / step).round()).abs() < 1e-9)
+        .collect();
+    assert_eq!(regular.len(), (plan.length / step).floor() as usize + 1);
+    for (i, s) in regular.iter().enumerate() {
+        assert!((s - step * i as f64).abs() < 1e-12);
     }
     let last = plan.samples[n - 1];
     assert!((last.s - plan.length).abs() < 1e-12);
     assert!((Point2::new(last.x, last.y) - goal.position).norm() < 1e-12);
     assert!((plan.samples[0].heading - start.heading).abs() < 1e-12);
-    // consecutive samples are ds apart along the curve, so at most ds apart in the plane
-    // (the last interval is the remainder)
-    for p in plan.samples[..n - 1].windows(2) {
+    // Between them, samples where a segment turns faster than MAX_SAMPLE_TURN per step, and
+    // only there; consecutive samples are at most a step apart along the curve, so in the
+    // plane too.
+    let table = ArcLengthTable::new(&plan.spline, 1e-9).unwrap();
+    for p in &plan.samples {
+        if regular.contains(&p.s) || p.s == plan.length {
+            continue;
+        }
+        let (seg, _) = table.locate(p.s);
+        let peak = plan.spline.segments()[seg].max_abs_curvature().value;
+        assert!(
+            peak * step > MAX_SAMPLE_TURN,
+            "extra sample at {} (κ {peak})",
+            p.s
+        );
+    }
+    for p in plan.samples.windows(2) {
+        assert!(p[1].s > p[0].s);
         let d = (Point2::new(p[1].x, p[1].y) - Point2::new(p[0].x, p[0].y)).norm();
-        assert!(d <= 0.05 + 1e-9 && d > 0.04, "{d}");
+        assert!(d <= step + 1e-9, "{d}");
     }
 }
 

@@ -184,14 +184,27 @@ fn bad_option_values_are_named() {
 fn absurdly_small_sizes_hit_documented_limits_quickly() {
     let p = room();
     let t0 = Instant::now();
-    // r = 1 µm (cell size follows): 4·10¹² search cells.
-    let e = plan_err(
+    // r = 1 µm: with the paper's lattice (cell size follows), 4·10¹² search cells; the safe
+    // method searches one cell per pixel, and its anchor spacing h = 4 µm is the limit.
+    let paper = PlanOptions::default().with_method(Method::Reproduce);
+    let e = plan_err(&p, a(), b(), &paper.clone().with_robot_radius(1e-6));
+    assert!(matches!(e, Error::MapTooLarge { .. }), "{e:?}");
+    let safe = plan_err(
         &p,
         a(),
         b(),
         &PlanOptions::default().with_robot_radius(1e-6),
     );
-    assert!(matches!(e, Error::MapTooLarge { .. }), "{e:?}");
+    assert!(
+        matches!(
+            safe,
+            Error::OutOfRange {
+                name: "spacing",
+                ..
+            }
+        ),
+        "{safe:?}"
+    );
     assert_eq!(
         e.to_string(),
         "map too large: 1.20e13 cells exceeds the limit of 16777216"
@@ -234,8 +247,19 @@ fn absurdly_small_sizes_hit_documented_limits_quickly() {
     );
     // Subnormal and huge values.
     for v in [f64::MIN_POSITIVE, 5e-324] {
-        let e = plan_err(&p, a(), b(), &PlanOptions::default().with_robot_radius(v));
+        let e = plan_err(&p, a(), b(), &paper.clone().with_robot_radius(v));
         assert!(matches!(e, Error::MapTooLarge { .. }), "{v}: {e:?}");
+        let e = plan_err(&p, a(), b(), &PlanOptions::default().with_robot_radius(v));
+        assert!(
+            matches!(
+                e,
+                Error::OutOfRange {
+                    name: "spacing",
+                    ..
+                }
+            ),
+            "{v}: {e:?}"
+        );
     }
     // A robot larger than the map: the start pose is already in collision with the border.
     let e = plan_err(

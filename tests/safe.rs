@@ -210,7 +210,7 @@ fn maze() {
             no_slack: 0,
             certified: 60,
             collide: [48, 42, 46],
-            median_ratio: 1.008,
+            median_ratio: 0.125,
         },
     );
 }
@@ -226,7 +226,7 @@ fn turtlebot3_world() {
             no_slack: 0,
             certified: 60,
             collide: [6, 31, 10],
-            median_ratio: 1.0,
+            median_ratio: 0.105,
         },
     );
 }
@@ -258,7 +258,7 @@ fn arena() {
             no_slack: 0,
             certified: 60,
             collide: [32, 22, 25],
-            median_ratio: 1.0,
+            median_ratio: 0.052,
         },
     );
 }
@@ -271,11 +271,11 @@ fn lak304d() {
         4,
         Documented {
             lattice_paths: 60,
-            plain_only: 13,
+            plain_only: 55,
             no_slack: 2,
             certified: 58,
             collide: [57, 54, 57],
-            median_ratio: 1.0,
+            median_ratio: 0.083,
         },
     );
 }
@@ -292,7 +292,7 @@ fn maze512() {
             no_slack: 0,
             certified: 47,
             collide: [47, 46, 47],
-            median_ratio: 0.928,
+            median_ratio: 0.198,
         },
     );
 }
@@ -309,7 +309,7 @@ fn room64() {
             no_slack: 0,
             certified: 60,
             collide: [59, 59, 57],
-            median_ratio: 1.0,
+            median_ratio: 0.104,
         },
     );
 }

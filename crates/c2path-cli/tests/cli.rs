@@ -39,8 +39,11 @@ fn bundled_maze_json_contract() {
     );
     assert!(j["safe"]["rounds"].is_u64());
     assert_eq!(j["spacing"].as_f64(), Some(0.8));
-    assert_eq!(j["search"]["cell_size"].as_f64(), Some(0.2));
-    assert_eq!(j["search"]["window"].as_u64(), Some(2));
+    // The safe method's taut front end searches one cell per map pixel (0.05 m): a window of
+    // ⌈2r/c⌉ = 8 cells.
+    assert_eq!(j["search"]["cell_size"].as_f64(), Some(0.05));
+    assert_eq!(j["search"]["window"].as_u64(), Some(8));
+    assert_eq!(j["safe"]["front_end"], "taut");
     assert!(j["search"]["expanded"].as_u64().unwrap() > 10);
     let (wp, an, segs) = (
         j["waypoints"].as_array().unwrap(),

@@ -50,8 +50,8 @@ pub use clearance::{
 };
 pub use curve::{
     ArcLengthTable, ArcLengthWalker, CubicBezier, CurvatureMax, CurveMetrics, DEFAULT_ACCURACY,
-    DUPLICATE_TOLERANCE, MAX_ANCHORS, MAX_COORDINATE, MAX_SAMPLES, MIN_ACCURACY, Sample, Spline,
-    SplineCurvatureMax, curve_metrics, heading_vector, sample, segment_length,
+    DUPLICATE_TOLERANCE, MAX_ANCHORS, MAX_COORDINATE, MAX_SAMPLE_TURN, MAX_SAMPLES, MIN_ACCURACY,
+    Sample, Spline, SplineCurvatureMax, curve_metrics, heading_vector, sample, segment_length,
 };
 pub use error::{End, Error, Result};
 pub use geodesic::{
@@ -71,8 +71,8 @@ pub use map::{
 #[cfg(feature = "serde")]
 pub use plan::PlanReport;
 pub use plan::{
-    DEFAULT_MAX_REFINEMENTS, LATTICE_CACHE, Plan, PlanOptions, Planner, Pose, SafeOutcome,
-    SafeReport, SearchStats, plan, push_from_walls, safe_smooth,
+    DEFAULT_MAX_REFINEMENTS, EndTurns, FrontEnd, LATTICE_CACHE, Plan, PlanOptions, Planner, Pose,
+    SafeOutcome, SafeReport, SearchStats, Turn, plan, push_from_walls, safe_smooth,
 };
 pub use profile::{Profile, ProfileOptions, speed_profile};
 pub use resample::{Method, equidistant_points, regression_search, reproduce};

@@ -10,6 +10,12 @@
 //! * the lateral acceleration `|κ| v² ≤ a_lat` ⇒ `v ≤ √(a_lat / |κ|)`;
 //! * both wheels stay within `ω_max`: by eq. (1), `ω_r,l = v (1 ± κ l_w/2) / r_w`, so
 //!   `max(|ω_r|, |ω_l|) = v (1 + |κ| l_w/2) / r_w ≤ ω_max` ⇒ `v ≤ ω_max r_w / (1 + |κ| l_w/2)`;
+//! * the wheels' rims accelerate by at most `a_max` where the curvature changes: at constant
+//!   speed `d(v_r,l)/dt = ± v² (l_w/2) dκ/ds` ⇒ `v ≤ √(a_max / ((l_w/2) |dκ/ds|))`, with
+//!   `dκ/ds` the central difference of the samples' curvatures. Without this a near-cusp (a
+//!   spike of κ over millimetres) would be driven at the yaw rate of a turn in place, as if the
+//!   wheels could reverse instantly; with it, such a spike costs what a turn in place with
+//!   bounded acceleration costs, or more;
 //!
 //! and between samples the tangential acceleration stays within `±a_max`:
 //! `|v_{i+1}² − v_i²| ≤ 2 a_max (s_{i+1} − s_i)`. The classic two-pass algorithm solves this
@@ -323,10 +329,7 @@ pub fn speed_profile(samples: &[Sample], options: &ProfileOptions) -> Result<Pro
     let n = samples.len();
     let s = |i: usize| samples[i].s;
     let a = options.max_accel;
-    let cap: Vec<f64> = samples
-        .iter()
-        .map(|p| options.speed_cap(p.curvature))
-        .collect();
+    let cap = sample_caps(samples, options);
     let mut v = cap.clone();
     v[0] = v[0].min(options.start_speed);
     v[n - 1] = v[n - 1].min(options.end_speed);
@@ -367,6 +370,28 @@ pub fn speed_profile(samples: &[Sample], options: &ProfileOptions) -> Result<Pro
         omega_left,
         omega_right,
     })
+}
+
+/// The highest speed at each sample (two or more, arc lengths increasing): the caps of
+/// [`ProfileOptions::speed_cap`] and of the wheels' acceleration where the curvature changes
+/// (module docs), with `dκ/ds` the central difference of the curvatures (one-sided at the
+/// ends).
+fn sample_caps(samples: &[Sample], options: &ProfileOptions) -> Vec<f64> {
+    let n = samples.len();
+    let half_track = options.wheel_separation / 2.0;
+    (0..n)
+        .map(|i| {
+            let (lo, hi) = (i.saturating_sub(1), (i + 1).min(n - 1));
+            let rate =
+                (samples[hi].curvature - samples[lo].curvature) / (samples[hi].s - samples[lo].s);
+            let wheels = if rate != 0.0 {
+                (options.max_accel / (half_track * rate.abs())).sqrt()
+            } else {
+                f64::INFINITY
+            };
+            options.speed_cap(samples[i].curvature).min(wheels)
+        })
+        .collect()
 }
 
 /// The least time to cover `ds` from speed `v0` to speed `v1` with `|acceleration| ≤ a` and
@@ -500,7 +525,9 @@ mod tests {
 
     #[test]
     fn a_sharp_corner_slows_the_robot_down_and_up_again() {
-        // Straight, a short sharp bend (κ = 10 → lateral cap √0.03 = 0.173), straight.
+        // Straight, a short sharp bend (κ = 10 → lateral cap √0.03 = 0.173), straight. Where
+        // κ jumps (dκ/ds = 10 / 0.02 m by central differences) the wheels' acceleration caps
+        // the speed at √(0.5 / (0.175 · 500)) = 0.0756 m/s.
         let s = line(4.0, 400);
         let k: Vec<f64> = s
             .iter()
@@ -516,10 +543,12 @@ mod tests {
         let cap = 0.03_f64.sqrt();
         assert!(close(p.v[200], cap, 1e-12));
         assert!(close(p.v[100], 0.5, 1e-12));
-        // Braking from 0.5 to the cap takes (0.25 − cap²)/(2 a) of distance: the robot must
-        // already slow down before the bend, but not too early.
-        let brake = (0.25 - cap * cap) / (2.0 * 0.5);
-        let before = ((1.95 - brake) * 100.0).floor() as usize;
+        let jump = (0.5 / (0.175 * 500.0_f64)).sqrt();
+        assert!(close(p.v[195], jump, 1e-12), "{}", p.v[195]);
+        // Braking from 0.5 to the jump's cap takes (0.25 − cap²)/(2 a) of distance: the robot
+        // must already slow down before the bend, but not too early.
+        let brake = (0.25 - jump * jump) / (2.0 * 0.5);
+        let before = ((1.94 - brake) * 100.0).floor() as usize;
         assert!(close(p.v[before], 0.5, 1e-12));
         assert!(p.v[before + 2] < 0.5);
     }
@@ -607,6 +636,7 @@ mod tests {
             let n = s.len();
             let tol = 1e-9;
             let a = o.max_accel();
+            let caps = sample_caps(&samples_from(&s, &k), &o);
             for i in 0..n {
                 let v = p.v[i];
                 prop_assert!(v >= 0.0);
@@ -614,7 +644,12 @@ mod tests {
                 prop_assert!(k[i].abs() * v * v <= o.max_lateral_accel() * (1.0 + tol));
                 prop_assert!(p.omega_left[i].abs() <= o.max_wheel_speed() * (1.0 + tol));
                 prop_assert!(p.omega_right[i].abs() <= o.max_wheel_speed() * (1.0 + tol));
-                let cap = o.speed_cap(k[i]);
+                let cap = caps[i];
+                prop_assert!(cap <= o.speed_cap(k[i]));
+                // The wheels' rim acceleration where κ changes (central difference).
+                let (lo, hi) = (i.saturating_sub(1), (i + 1).min(n - 1));
+                let rate = (k[hi] - k[lo]) / (s[hi] - s[lo]);
+                prop_assert!(v * v * o.wheel_separation() / 2.0 * rate.abs() <= a * (1.0 + tol));
                 let reach = |j: usize| {
                     let d = (s[i] - s[j]).abs();
                     (p.v[j] * p.v[j] + 2.0 * a * d).sqrt()
@@ -636,11 +671,7 @@ mod tests {
                 prop_assert!(dt > 0.0 && dt.is_finite());
                 // Never faster than the interval's cap allows, never slower than the
                 // slower end speed would take.
-                let cap = o
-                    .speed_cap(k[i])
-                    .min(o.speed_cap(k[i + 1]))
-                    .max(p.v[i])
-                    .max(p.v[i + 1]);
+                let cap = caps[i].min(caps[i + 1]).max(p.v[i]).max(p.v[i + 1]);
                 prop_assert!(dt >= ds / cap * (1.0 - tol));
                 let slow = p.v[i].max(p.v[i + 1]);
                 if slow > 0.0 && p.v[i].min(p.v[i + 1]) > 0.0 {

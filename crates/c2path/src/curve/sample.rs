@@ -48,11 +48,26 @@ impl From<Sample> for [f64; 5] {
     }
 }
 
-/// Samples `spline` every `step` of arc length, plus its end point.
+/// The most the tangent may turn between two samples (rad) where [`sample`] adds samples
+/// between the regular ones: 0.1 rad, so a curvature spike is seen by the measures that read
+/// the samples (the speed profile, the charts) instead of falling between two of them.
+pub const MAX_SAMPLE_TURN: f64 = 0.1;
+
+/// The most samples [`sample`] adds inside one segment (a near-cusp turns through about π
+/// within micrometres: it gets this many, and one at its exact peak).
+const MAX_EXTRA_PER_SEGMENT: usize = 64;
+
+/// Samples `spline` every `step` of arc length, plus its end point, plus — in every segment
+/// whose largest |κ| (exact, [`CubicBezier::max_abs_curvature`]) would let the tangent turn
+/// by more than [`MAX_SAMPLE_TURN`] within one step — samples every `MAX_SAMPLE_TURN / κ`
+/// through that segment (at most 64 of them, spread evenly over it) and one at the segment's
+/// exact maximum of |κ|. Arc lengths increase strictly.
 ///
 /// # Errors
 /// [`Error::NonFinite`] / [`Error::OutOfRange`] for a step that is not a positive number;
 /// [`Error::OutOfRange`] if that makes more than [`MAX_SAMPLES`] samples.
+///
+/// [`CubicBezier::max_abs_curvature`]: crate::CubicBezier::max_abs_curvature
 pub fn sample(spline: &Spline, table: &ArcLengthTable, step: f64) -> Result<Vec<Sample>> {
     positive("sample step", step)?;
     let total = table.total_length();
@@ -65,26 +80,77 @@ pub fn sample(spline: &Spline, table: &ArcLengthTable, step: f64) -> Result<Vec<
         });
     }
     let n = n as usize;
-    let mut out = Vec::with_capacity(n + 2);
-    let mut push = |s: f64, seg: usize, u: f64| {
+    let at = |s: f64, seg: usize, u: f64| {
         let b = &spline.segments()[seg];
         let p = b.eval(u);
-        out.push(Sample {
+        Sample {
             s,
             x: p.x,
             y: p.y,
             heading: b.heading(u),
             curvature: b.curvature(u),
-        });
+        }
     };
+    let mut out = Vec::with_capacity(n + 2);
     let mut walker = table.walker();
+    let mut extra: Vec<(f64, usize, f64)> = Vec::new();
+    for (seg, b) in spline.segments().iter().enumerate() {
+        let peak = b.max_abs_curvature();
+        // (A NaN or infinite peak counts as sharp.)
+        if peak.value * step <= MAX_SAMPLE_TURN {
+            continue;
+        }
+        let (Some(s0), Some(s1)) = (table.segment_start(seg), table.segment_start(seg + 1)) else {
+            continue;
+        };
+        let count = ((s1 - s0) * peak.value / MAX_SAMPLE_TURN)
+            .min(MAX_EXTRA_PER_SEGMENT as f64)
+            .ceil() as usize;
+        if count + extra.len() + n >= MAX_SAMPLES {
+            break;
+        }
+        extra.extend((1..count).map(|k| (s0 + (s1 - s0) * k as f64 / count as f64, seg, f64::NAN)));
+        if let Some(sp) = table.length_at(seg, peak.u) {
+            extra.push((sp, seg, peak.u));
+        }
+    }
+    extra.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut extra = extra.into_iter().peekable();
     for i in 0..=n {
         let s = i as f64 * step;
+        while let Some(&(se, seg, u)) = extra.peek() {
+            if se >= s {
+                break;
+            }
+            extra.next();
+            if out.last().is_some_and(|p: &Sample| se <= p.s + 1e-12) {
+                continue;
+            }
+            let (seg, u) = if u.is_nan() {
+                table.locate(se)
+            } else {
+                (seg, u)
+            };
+            out.push(at(se, seg, u));
+        }
+        if out.last().is_some_and(|p| s <= p.s + 1e-12) {
+            continue;
+        }
         let (seg, u) = walker.locate(s);
-        push(s, seg, u);
+        out.push(at(s, seg, u));
     }
-    if total - n as f64 * step > 1e-9 {
-        push(total, spline.len() - 1, 1.0);
+    for (se, seg, u) in extra {
+        if se < total - 1e-9 && out.last().is_none_or(|p| se > p.s + 1e-12) {
+            let (seg, u) = if u.is_nan() {
+                table.locate(se)
+            } else {
+                (seg, u)
+            };
+            out.push(at(se, seg, u));
+        }
+    }
+    if total - out.last().map_or(0.0, |p| p.s) > 1e-9 {
+        out.push(at(total, spline.len() - 1, 1.0));
     }
     Ok(out)
 }

@@ -6,7 +6,7 @@ use nalgebra::Point2;
 use crate::clearance::ClearanceOptions;
 use crate::curve::DEFAULT_ACCURACY;
 use crate::error::{End, Error, Result, finite, positive};
-use crate::plan::DEFAULT_MAX_REFINEMENTS;
+use crate::plan::{DEFAULT_MAX_REFINEMENTS, EndTurns, FrontEnd};
 use crate::profile::ProfileOptions;
 use crate::resample::Method;
 use crate::search::SearchAlgorithm;
@@ -66,12 +66,14 @@ impl From<Pose> for [f64; 3] {
 /// | setting | default | meaning |
 /// |---|---|---|
 /// | `robot_radius` | 0.2 m | the disk robot (the paper's Ø 0.4 m) |
-/// | `cell_size` | = robot radius | search cell side `c`; the window is `⌈2r/c⌉` cells |
+/// | `cell_size` | = robot radius (the safe method: one map pixel) | search cell side `c`; the window is `⌈2r/c⌉` cells |
 /// | `spacing` | = 4 × robot radius | anchor spacing `h` of the reproduce method: the paper tuned h ≈ 4r as the best trade-off between smoothness (larger h) and fidelity to the collision-free lattice path (smaller h) |
 /// | `method` | safe | how anchors are chosen; `Method::Reproduce` is the paper's |
 /// | `search` | A\* | [`SearchAlgorithm::AStar`] (the paper's) or [`SearchAlgorithm::Jps`]: the same optimal lattice length, much faster on open maps, possibly another of the equally short lattice paths |
 /// | `safety_margin` | ¼ r | extra clearance δ of the lattice searched by the safe method (with c, then c/2, then δ/4, then 0 if no path) |
 /// | `max_refinements` | 6 | refinement rounds of the safe method |
+/// | `front_end` | [`FrontEnd::Taut`] | how the safe method finds the path it smooths |
+/// | `end_turns` | auto for safe, curve for the others | turns in place at the ends ([`EndTurns`]) |
 /// | `clearance` | [`ClearanceOptions::default`] | settings of the certified check |
 /// | `sample_step` | 0.01 m | arc-length step of the output samples |
 /// | `accuracy` | [`DEFAULT_ACCURACY`] | arc-length table accuracy (m) |
@@ -94,6 +96,8 @@ pub struct PlanOptions {
     accuracy: f64,
     safety_margin: Option<f64>,
     max_refinements: usize,
+    front_end: FrontEnd,
+    end_turns: Option<EndTurns>,
     clearance: ClearanceOptions,
     profile: ProfileOptions,
 }
@@ -110,6 +114,8 @@ impl Default for PlanOptions {
             accuracy: DEFAULT_ACCURACY,
             safety_margin: None,
             max_refinements: DEFAULT_MAX_REFINEMENTS,
+            front_end: FrontEnd::default(),
+            end_turns: None,
             clearance: ClearanceOptions::default(),
             profile: ProfileOptions::default(),
         }
@@ -172,6 +178,20 @@ impl PlanOptions {
         self
     }
 
+    /// Sets the safe method's front end (see [`FrontEnd`]).
+    pub fn with_front_end(mut self, front_end: FrontEnd) -> Self {
+        self.front_end = front_end;
+        self
+    }
+
+    /// Sets how the path meets the start and goal headings; `None` means the method's
+    /// default: [`EndTurns::Auto`] for the safe method, [`EndTurns::Curve`] (the paper's ends)
+    /// for the paper's methods.
+    pub fn with_end_turns(mut self, mode: impl Into<Option<EndTurns>>) -> Self {
+        self.end_turns = mode.into();
+        self
+    }
+
     /// Sets the certified clearance check's settings.
     pub fn with_clearance(mut self, options: ClearanceOptions) -> Self {
         self.clearance = options;
@@ -192,6 +212,11 @@ impl PlanOptions {
     /// The effective cell size.
     pub fn cell_size(&self) -> f64 {
         self.cell_size.unwrap_or(self.robot_radius)
+    }
+
+    /// The cell size as set (`None`: the default of the search that uses it).
+    pub(crate) fn cell_size_set(&self) -> Option<f64> {
+        self.cell_size
     }
 
     /// The effective spacing.
@@ -229,6 +254,31 @@ impl PlanOptions {
     /// The safe method's refinement rounds.
     pub fn max_refinements(&self) -> usize {
         self.max_refinements
+    }
+
+    /// The safe method's front end.
+    pub fn front_end(&self) -> FrontEnd {
+        self.front_end
+    }
+
+    /// How far along the path the direction of a turned end is taken (m): the robot radius,
+    /// so that a lattice snap or a short hook at the end does not set it.
+    pub fn end_reach(&self) -> f64 {
+        self.robot_radius
+    }
+
+    /// The tightest curvature (1/m) [`EndTurns::Auto`] accepts at an end before it turns in
+    /// place instead: 2/r, a turning radius of half the robot's radius.
+    pub fn end_curvature(&self) -> f64 {
+        2.0 / self.robot_radius
+    }
+
+    /// How the path meets the headings, the method's default unless set.
+    pub fn end_turns(&self) -> EndTurns {
+        self.end_turns.unwrap_or(match self.method {
+            Method::Safe => EndTurns::Auto,
+            _ => EndTurns::Curve,
+        })
     }
 
     /// The certified clearance check's settings.

@@ -5,6 +5,7 @@ use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 
 use nalgebra::Point2;
 
+use super::ends::{self, Turn};
 use super::options::{PlanOptions, Pose};
 use super::report::{Plan, SearchStats};
 use super::safe::safe_smooth;
@@ -52,6 +53,7 @@ pub(super) struct Smoothed {
     pub(super) waypoints: Vec<Point2<f64>>,
     pub(super) spline: Spline,
     pub(super) clearance: ClearanceReport,
+    pub(super) turns: Vec<Turn>,
 }
 
 impl Planner {
@@ -165,6 +167,7 @@ impl Planner {
                     waypoints: outcome.waypoints,
                     spline: outcome.spline,
                     clearance: outcome.clearance,
+                    turns: outcome.turns,
                 };
                 (smoothed, Some(outcome.report))
             }
@@ -175,10 +178,21 @@ impl Planner {
             waypoints,
             spline,
             clearance,
+            turns,
         } = smoothed;
         let table = ArcLengthTable::new(&spline, options.accuracy())?;
         let samples = sample(&spline, &table, options.sample_step())?;
-        let profile = speed_profile(&samples, options.profile())?;
+        let mut profile = speed_profile(&samples, options.profile())?;
+        // The turns in place: the robot starts driving after the start turn and arrives
+        // after the goal turn.
+        let first = turns
+            .iter()
+            .filter(|t| t.at == End::Start)
+            .map(|t| t.duration)
+            .sum::<f64>();
+        let all = turns.iter().map(|t| t.duration).sum::<f64>();
+        profile.t.iter_mut().for_each(|t| *t += first);
+        profile.travel_time += all;
         Ok(Plan {
             method: options.method(),
             robot_radius: options.robot_radius(),
@@ -194,6 +208,7 @@ impl Planner {
             samples,
             clearance,
             safe,
+            turns,
             profile,
         })
     }
@@ -213,9 +228,39 @@ impl Planner {
         self.keep(key, &lattice);
         let path = lattice.find_path_with(start.position, goal.position, options.search())?;
         let waypoints = path.waypoints(start.position, goal.position, lattice.cell_size());
-        let (sh, gh) = (start.heading, goal.heading);
-        let spline = match method {
-            Method::Raw => Spline::fit(&waypoints, sh, gh)?,
+        let (spline, ends) = ends::build(
+            &waypoints,
+            start.heading,
+            goal.heading,
+            options,
+            |s| s,
+            |ends| self.paper_curve(method, &waypoints, ends, options),
+        )?;
+        let clearance = self
+            .obstacles
+            .check_spline(&spline, r, options.clearance())?;
+        Ok(Smoothed {
+            search: SearchStats::of(&lattice, &path),
+            waypoints,
+            spline,
+            clearance,
+            turns: ends.turns,
+        })
+    }
+
+    /// The curve of one of the paper's methods through `waypoints`, leaving and reaching
+    /// them along the headings of `ends`.
+    fn paper_curve(
+        &self,
+        method: Method,
+        waypoints: &[Point2<f64>],
+        ends: &ends::Ends,
+        options: &PlanOptions,
+    ) -> Result<Spline> {
+        let r = options.robot_radius();
+        let (sh, gh) = (ends.start_heading, ends.goal_heading);
+        Ok(match method {
+            Method::Raw => Spline::fit(waypoints, sh, gh)?,
             Method::Regression => {
                 // The other methods fit the waypoints themselves and refuse more than
                 // MAX_ANCHORS there; refuse them here too, before the O(n²) scan.
@@ -228,21 +273,12 @@ impl Planner {
                     });
                 }
                 // r was validated above, so the visibility test cannot fail.
-                let kept = regression_search(&waypoints, |a, b| {
+                let kept = regression_search(waypoints, |a, b| {
                     matches!(self.obstacles.segment_clear(a, b, r), Ok(true))
                 });
                 Spline::fit(&kept, sh, gh)?
             }
-            _ => reproduce(&waypoints, sh, gh, options.spacing(), options.accuracy())?,
-        };
-        let clearance = self
-            .obstacles
-            .check_spline(&spline, r, options.clearance())?;
-        Ok(Smoothed {
-            search: SearchStats::of(&lattice, &path),
-            waypoints,
-            spline,
-            clearance,
+            _ => reproduce(waypoints, sh, gh, options.spacing(), options.accuracy())?,
         })
     }
 }

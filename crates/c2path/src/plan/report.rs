@@ -3,6 +3,7 @@
 
 use nalgebra::Point2;
 
+use super::ends::Turn;
 #[cfg(doc)]
 use super::options::PlanOptions;
 use super::options::Pose;
@@ -78,6 +79,9 @@ pub struct Plan {
     pub clearance: ClearanceReport,
     /// What the safe method changed (`None` for the other methods).
     pub safe: Option<SafeReport>,
+    /// The turns in place at the ends (empty when the curve meets both headings itself; see
+    /// [`EndTurns`](crate::EndTurns)).
+    pub turns: Vec<Turn>,
     /// The time-optimal speed profile along `samples` for the robot's limits
     /// ([`PlanOptions::with_profile`]).
     pub profile: Profile,
@@ -163,6 +167,7 @@ mod tests {
             "samples",
             "clearance",
             "safe",
+            "turns",
             "profile",
             "time_ms",
         ];
@@ -180,6 +185,7 @@ mod tests {
             "/clearance/violations",
             "/safe/margin",
             "/safe/pushed",
+            "/safe/front_end",
             "/profile/travel_time",
             "/profile/options/max_wheel_speed",
             "/profile/omega_right",

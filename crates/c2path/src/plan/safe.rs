@@ -31,14 +31,48 @@ use std::sync::Arc;
 
 use nalgebra::Point2;
 
+use super::ends::{self, Turn};
 use super::options::{PlanOptions, Pose};
 use super::planner::Planner;
 use super::report::SearchStats;
+use super::taut;
 use crate::clearance::{ClearanceOptions, ClearanceReport, Obstacles};
-use crate::curve::{ArcLengthTable, DUPLICATE_TOLERANCE, Spline};
+use crate::curve::{ArcLengthTable, DUPLICATE_TOLERANCE, MAX_ANCHORS, Spline};
+use crate::error::Error;
 use crate::error::{Result, positive};
 use crate::resample::anchor_gaps;
-use crate::search::{LatticePath, SearchLattice};
+use crate::search::{LatticePath, MAX_LATTICE_CELLS, SearchAlgorithm, SearchLattice};
+
+/// How the safe method finds the path it smooths.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+#[non_exhaustive]
+pub enum FrontEnd {
+    /// The lattice path pulled taut (the default): Jump Point Search on the pixel-aligned
+    /// window lattice inflated by the safety margin (one search cell per map pixel, so no
+    /// passage the robot fits through is lost), then string pulling at clearance r + margin
+    /// (`taut.rs`): the curve follows the shortest path of its homotopy class, not the
+    /// lattice's staircase.
+    #[default]
+    Taut,
+    /// The paper's lattice (cell size c) inflated by the margin, its staircase followed by the
+    /// refined reproduce curve: the safe method before issue 13.
+    Lattice,
+}
+
+impl FrontEnd {
+    /// Every front end.
+    pub const ALL: [FrontEnd; 2] = [FrontEnd::Taut, FrontEnd::Lattice];
+
+    /// The lowercase name used by the CLI and in JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            FrontEnd::Taut => "taut",
+            FrontEnd::Lattice => "lattice",
+        }
+    }
+}
 
 /// Default number of refinement rounds before the dense fallback.
 pub const DEFAULT_MAX_REFINEMENTS: usize = 6;
@@ -50,6 +84,8 @@ const FINEST_STEP: f64 = 1.0 / 8.0;
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SafeReport {
+    /// The front end that found the path the curve follows.
+    pub front_end: FrontEnd,
     /// The extra clearance δ (m) the lattice was searched with (0 if the inflated map had no
     /// path and the plain lattice was used).
     pub margin: f64,
@@ -159,6 +195,8 @@ pub struct SafeOutcome {
     pub clearance: ClearanceReport,
     /// What the method changed, complete: margin, pushes, rounds, anchors, fallback.
     pub report: SafeReport,
+    /// The turns in place at the ends.
+    pub turns: Vec<Turn>,
 }
 
 /// The safe method, from the query to a certified curve (see the module docs for the method
@@ -178,22 +216,33 @@ pub fn safe_smooth(
 ) -> Result<SafeOutcome> {
     planner.check_query(start, goal, options)?;
     let r = options.robot_radius();
-    let (lattice, path, margin) = search_with_margin(planner, start, goal, options)?;
+    let front_end = options.front_end();
+    let (lattice, path, margin) = match front_end {
+        FrontEnd::Taut => taut_search(planner, start, goal, options)?,
+        FrontEnd::Lattice => search_with_margin(planner, start, goal, options)?,
+    };
     let mut waypoints = path.waypoints(start.position, goal.position, lattice.cell_size());
-    let pushed = if margin == 0.0 {
-        push_from_walls(
-            &mut waypoints,
-            planner.obstacles(),
-            r,
-            options.safety_margin(),
-        )
+    let delta = options.safety_margin();
+    // Without the full margin the lattice path may touch walls in narrow passages: recentre
+    // it there first, so that the curve has the passage's slack to work with (the lattice
+    // front end, as before issue 13, only without any margin).
+    let push = match front_end {
+        FrontEnd::Taut => margin < delta,
+        FrontEnd::Lattice => margin == 0.0,
+    };
+    let pushed = if push {
+        push_from_walls(&mut waypoints, planner.obstacles(), r, delta)
     } else {
         0
     };
     // A push may bring a waypoint within rounding of its neighbour: the curve refines the
     // polyline, which the duplicate does not change, and the fit would refuse it.
     waypoints.dedup_by(|b, a| (*b - *a).norm() <= DUPLICATE_TOLERANCE);
-    let refinement = Refinement {
+    if front_end == FrontEnd::Taut {
+        // Taut at r + δ wherever the lattice path had that much, and never less than it had.
+        waypoints = taut::pull(&waypoints, planner.obstacles(), r + delta);
+    }
+    let base = Refinement {
         start_heading: start.heading,
         goal_heading: goal.heading,
         spacing: options.spacing(),
@@ -202,8 +251,36 @@ pub fn safe_smooth(
         obstacles: planner.obstacles(),
         clearance: options.clearance(),
         max_refinements: options.max_refinements(),
+        along: (front_end == FrontEnd::Taut).then(|| taut_spacing(options)),
     };
-    let (spline, clearance, mut report) = refine(&waypoints, &refinement)?;
+    // The refinement fits through the polyline and refines towards it in steps of its
+    // waypoints: a taut polyline is given evenly spaced points first, r/4 apart (or closer,
+    // one per lattice cell), so that the steps are short and its rounded corners kept.
+    let polyline = match front_end {
+        FrontEnd::Taut => taut::resample(
+            &waypoints,
+            lattice.cell_size().min(r / 4.0),
+            MAX_ANCHORS / 8,
+        ),
+        FrontEnd::Lattice => waypoints.clone(),
+    };
+    let (refined, ends) = ends::build(
+        &waypoints,
+        start.heading,
+        goal.heading,
+        options,
+        |r: &(Spline, ClearanceReport, SafeReport)| &r.0,
+        |ends| {
+            let input = Refinement {
+                start_heading: ends.start_heading,
+                goal_heading: ends.goal_heading,
+                ..base
+            };
+            refine(&polyline, &input)
+        },
+    )?;
+    let (spline, clearance, mut report) = refined;
+    report.front_end = front_end;
     report.margin = margin;
     report.pushed = pushed;
     Ok(SafeOutcome {
@@ -212,6 +289,7 @@ pub fn safe_smooth(
         spline,
         clearance,
         report,
+        turns: ends.turns,
     })
 }
 
@@ -255,6 +333,52 @@ fn search_with_margin(
     Ok((plain, plain_path, 0.0))
 }
 
+/// The taut front end's search: Jump Point Search on the window lattice of one cell per map
+/// pixel (coarser only where that lattice would exceed its size limit, or the cell size set
+/// in the options), inflated by the safety margin δ, then δ/4, then not at all.
+fn taut_search(
+    planner: &Planner,
+    start: Pose,
+    goal: Pose,
+    options: &PlanOptions,
+) -> Result<(Arc<SearchLattice>, LatticePath, f64)> {
+    let (a, b) = (start.position, goal.position);
+    let r = options.robot_radius();
+    let grid = planner.grid();
+    let cells = grid.width() as f64 * grid.height() as f64;
+    // One cell per pixel, or the least whole number of pixels per cell within the limit; or
+    // the cell size the caller set.
+    let per_cell = (cells / MAX_LATTICE_CELLS as f64).sqrt().ceil().max(1.0);
+    let cell = options
+        .cell_size_set()
+        .unwrap_or(grid.resolution() * per_cell);
+    let delta = options.safety_margin();
+    let margins = [delta, delta / 4.0, 0.0];
+    let mut last = None;
+    for (k, &margin) in margins.iter().enumerate() {
+        if k > 0 && margin == margins[k - 1] {
+            continue;
+        }
+        let (key, lattice) = planner.lattice(r, cell, margin)?;
+        match lattice.find_path_with(a, b, SearchAlgorithm::Jps) {
+            Ok(path) => {
+                planner.keep(key, &lattice);
+                return Ok((lattice, path, margin));
+            }
+            Err(e) => last = Some(e),
+        }
+    }
+    Err(last.unwrap_or(Error::NoPath { expanded: 0 }))
+}
+
+/// The anchor spacing along a taut path: `h/2` (2r by default). A C² curve through evenly
+/// spaced points of a path of straight legs and arcs of radius ρ strays from it mostly where
+/// an arc meets a leg (the curvature jumps by 1/ρ), by about `h²/(12ρ)`: for r = 0.2 m that
+/// is 4 cm at h/2 = 0.4 m, inside the margin δ = r/4 the taut path keeps.
+fn taut_spacing(options: &PlanOptions) -> f64 {
+    options.spacing() / 2.0
+}
+
 /// The settings of the refinement, from the plan's options.
 #[derive(Debug, Clone, Copy)]
 struct Refinement<'a> {
@@ -268,6 +392,9 @@ struct Refinement<'a> {
     obstacles: &'a Obstacles,
     clearance: &'a ClearanceOptions,
     max_refinements: usize,
+    /// Anchors every this much along the polyline itself (the taut front end), instead of
+    /// the reproduce anchors of a curve through it.
+    along: Option<f64>,
 }
 
 /// Clearance-aware smoothing of `waypoints` (see the module docs): the reproduce curve,
@@ -282,33 +409,11 @@ fn refine(
     positive("robot radius", input.robot_radius)?;
     let (hs, hg, r) = (input.start_heading, input.goal_heading, input.robot_radius);
     let check = |s: &Spline| input.obstacles.check_spline(s, r, input.clearance);
-    // The reproduce anchors (eq. 17–20), each with its waypoint parameter t = segment + u.
-    let first = Spline::fit(waypoints, hs, hg)?;
-    let table = ArcLengthTable::new(&first, input.accuracy)?;
-    let total = table.total_length();
-    let m = anchor_gaps(total, input.spacing)?;
     let n = waypoints.len() - 1;
-    let mut anchors: Vec<Anchor> = (0..=m)
-        .map(|i| {
-            if i == 0 {
-                return Anchor {
-                    t: 0.0,
-                    p: waypoints[0],
-                };
-            }
-            if i == m {
-                return Anchor {
-                    t: n as f64,
-                    p: waypoints[n],
-                };
-            }
-            let (seg, u) = table.locate(total * i as f64 / m as f64);
-            Anchor {
-                t: seg as f64 + u,
-                p: first.segments()[seg].eval(u),
-            }
-        })
-        .collect();
+    let mut anchors = match input.along {
+        Some(spacing) => polyline_anchors(waypoints, spacing)?,
+        None => reproduce_anchors(waypoints, input)?,
+    };
     let initial = anchors.len() as isize;
     let mut report = SafeReport::default();
     let mut spline = fit(&mut anchors, hs, hg)?;
@@ -387,6 +492,75 @@ fn refine(
     }
     report.added_anchors = spline.len() as isize + 1 - initial;
     Ok((spline, clearance, report))
+}
+
+/// The reproduce anchors (eq. 17–20) of a curve through `waypoints`, each with its
+/// waypoint parameter t = segment + u.
+fn reproduce_anchors(waypoints: &[Point2<f64>], input: &Refinement<'_>) -> Result<Vec<Anchor>> {
+    let (hs, hg) = (input.start_heading, input.goal_heading);
+    let first = Spline::fit(waypoints, hs, hg)?;
+    let table = ArcLengthTable::new(&first, input.accuracy)?;
+    let total = table.total_length();
+    let m = anchor_gaps(total, input.spacing)?;
+    let n = waypoints.len() - 1;
+    Ok((0..=m)
+        .map(|i| {
+            if i == 0 {
+                return Anchor {
+                    t: 0.0,
+                    p: waypoints[0],
+                };
+            }
+            if i == m {
+                return Anchor {
+                    t: n as f64,
+                    p: waypoints[n],
+                };
+            }
+            let (seg, u) = table.locate(total * i as f64 / m as f64);
+            Anchor {
+                t: seg as f64 + u,
+                p: first.segments()[seg].eval(u),
+            }
+        })
+        .collect())
+}
+
+/// Points of the polyline `waypoints` at equal arc-length steps of at most `spacing`, each
+/// with its waypoint parameter t.
+fn polyline_anchors(waypoints: &[Point2<f64>], spacing: f64) -> Result<Vec<Anchor>> {
+    let cumulative: Vec<f64> = std::iter::once(0.0)
+        .chain(waypoints.windows(2).scan(0.0, |acc, w| {
+            *acc += (w[1] - w[0]).norm();
+            Some(*acc)
+        }))
+        .collect();
+    let total = cumulative[cumulative.len() - 1];
+    let m = anchor_gaps(total, spacing)?;
+    let mut seg = 0;
+    Ok((0..=m)
+        .map(|i| {
+            let s = total * i as f64 / m as f64;
+            while seg + 2 < cumulative.len() && cumulative[seg + 1] < s {
+                seg += 1;
+            }
+            let len = cumulative[seg + 1] - cumulative[seg];
+            let u = if len > 0.0 {
+                ((s - cumulative[seg]) / len).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let t = if i == m {
+                (waypoints.len() - 1) as f64
+            } else {
+                seg as f64 + u
+            };
+            Anchor {
+                t,
+                p: polyline_at(waypoints, t),
+            }
+        })
+        .collect())
 }
 
 /// Arc length at every anchor of `spline`.

@@ -39,6 +39,9 @@ const PASSES: usize = 3;
 /// Bisection steps of one slide: the vertex is placed to 2⁻⁸ of its way to the chord.
 const BISECTIONS: usize = 8;
 
+/// A point of the polyline with the clearance its segments must keep.
+type Point = (Point2<f64>, f64);
+
 /// The polyline clearance test: each point's required clearance is ρ unless the point is
 /// itself closer (the start or the goal may be nearer a wall than ρ; a segment from it can
 /// clear no more than it does).
@@ -54,7 +57,7 @@ impl Clear<'_> {
     }
 
     /// True if the segment `ab` keeps the required clearance of its ends.
-    fn segment(&self, a: (Point2<f64>, f64), b: (Point2<f64>, f64)) -> bool {
+    fn segment(&self, a: Point, b: Point) -> bool {
         let need = a.1.min(b.1);
         need > 0.0 && matches!(self.obstacles.segment_clear(a.0, b.0, need), Ok(true))
     }
@@ -65,7 +68,7 @@ impl Clear<'_> {
 /// two consecutive points coincide.
 pub(super) fn pull(waypoints: &[Point2<f64>], obstacles: &Obstacles, rho: f64) -> Vec<Point2<f64>> {
     let clear = Clear { obstacles, rho };
-    let mut pts: Vec<(Point2<f64>, f64)> = waypoints.iter().map(|&p| (p, clear.need(p))).collect();
+    let mut pts: Vec<Point> = waypoints.iter().map(|&p| (p, clear.need(p))).collect();
     pts.dedup_by(|b, a| (b.0 - a.0).norm() <= DUPLICATE_TOLERANCE);
     if pts.len() <= 2 {
         return pts.into_iter().map(|p| p.0).collect();
@@ -96,7 +99,7 @@ pub(super) fn pull(waypoints: &[Point2<f64>], obstacles: &Obstacles, rho: f64) -
 /// found by galloping (2, 4, 8, … ahead, then bisection between the last clear and the first
 /// blocked). A lattice step is always kept, clear or not, so the result is never less
 /// feasible than the lattice path.
-fn shortcut(pts: &[(Point2<f64>, f64)], clear: &Clear) -> Vec<(Point2<f64>, f64)> {
+fn shortcut(pts: &[Point], clear: &Clear) -> Vec<Point> {
     let n = pts.len();
     let mut out = vec![pts[0]];
     let mut i = 0;
@@ -135,7 +138,7 @@ fn shortcut(pts: &[(Point2<f64>, f64)], clear: &Clear) -> Vec<(Point2<f64>, f64)
 /// Step 2, one pass: every interior vertex that is not `fresh` goes if its neighbours see
 /// each other, else it slides towards the nearest point of their chord as far as its
 /// segments stay clear. Returns whether anything moved by more than a micrometre.
-fn slide(path: &mut Vec<(Point2<f64>, f64)>, fresh: &mut Vec<bool>, clear: &Clear) -> bool {
+fn slide(path: &mut Vec<Point>, fresh: &mut Vec<bool>, clear: &Clear) -> bool {
     let mut moved = false;
     let mut i = 1;
     while i + 1 < path.len() {
@@ -150,24 +153,39 @@ fn slide(path: &mut Vec<(Point2<f64>, f64)>, fresh: &mut Vec<bool>, clear: &Clea
             moved = true;
             continue;
         }
+        // Towards the nearest point of the chord; where that is an end of the chord (the
+        // path overshoots a neighbour and comes back), towards the chord's middle too.
         let ab = b.0 - a.0;
-        let t = ((v.0 - a.0).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0);
-        let target = a.0 + ab * t;
-        let (mut lo, mut hi) = (0.0, 1.0);
-        for _ in 0..BISECTIONS {
-            let mid = 0.5 * (lo + hi);
-            let p = v.0 + (target - v.0) * mid;
-            let q = (p, clear.need(p));
-            if clear.segment(a, q) && clear.segment(q, b) {
-                lo = mid;
-            } else {
-                hi = mid;
+        let t = (v.0 - a.0).dot(&ab) / ab.norm_squared();
+        let nearest = a.0 + ab * t.clamp(0.0, 1.0);
+        let middle = a.0 + ab * 0.5;
+        let targets = if (0.0..=1.0).contains(&t) {
+            [Some(nearest), None]
+        } else {
+            [Some(nearest), Some(middle)]
+        };
+        let length = |p: Point2<f64>| (p - a.0).norm() + (b.0 - p).norm();
+        let mut best = (length(v.0), v.0);
+        for target in targets.into_iter().flatten() {
+            let (mut lo, mut hi) = (0.0, 1.0);
+            for _ in 0..BISECTIONS {
+                let mid = 0.5 * (lo + hi);
+                let q = (v.0 + (target - v.0) * mid, v.1);
+                if clear.segment(a, q) && clear.segment(q, b) {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let p = v.0 + (target - v.0) * lo;
+            if lo > 0.0 && length(p) < best.0 {
+                best = (length(p), p);
             }
         }
-        if lo > 0.0 {
-            let p = v.0 + (target - v.0) * lo;
-            moved |= (p - v.0).norm() > 1e-6;
-            path[i] = (p, clear.need(p));
+        if best.1 != v.0 {
+            // The vertex keeps the clearance it had to keep: sliding never trades it away.
+            moved |= (best.1 - v.0).norm() > 1e-6;
+            path[i] = (best.1, v.1);
         }
         i += 1;
     }
@@ -189,10 +207,7 @@ fn slide(path: &mut Vec<(Point2<f64>, f64)>, fresh: &mut Vec<bool>, clear: &Clea
 /// segments, a quarter of the shorter segment away (at most ρ): the polyline is unchanged
 /// (so still clear), and the next slides round the corner with three vertices instead of
 /// one. Returns whether any vertex was split.
-fn split(
-    path: &[(Point2<f64>, f64)],
-    clear: &Clear,
-) -> Option<(Vec<(Point2<f64>, f64)>, Vec<bool>)> {
+fn split(path: &[Point], clear: &Clear) -> Option<(Vec<Point>, Vec<bool>)> {
     let mut out = Vec::with_capacity(3 * path.len());
     let mut fresh = Vec::with_capacity(3 * path.len());
     out.push(path[0]);
@@ -210,13 +225,51 @@ fn split(
         let d = (0.25 * u.norm().min(t.norm())).min(clear.rho);
         let p = v - u.normalize() * d;
         let q = v + t.normalize() * d;
-        out.extend([(p, clear.need(p)), w[1], (q, clear.need(q))]);
+        // On the segments, so they keep what those segments keep.
+        out.extend([(p, w[0].1.min(w[1].1)), w[1], (q, w[1].1.min(w[2].1))]);
         fresh.extend([true, false, true]);
         any = true;
     }
     out.push(path[path.len() - 1]);
     fresh.push(false);
     any.then_some((out, fresh))
+}
+
+/// The first `length` of the polyline `pts` (all of it if it is shorter).
+pub(super) fn prefix(pts: &[Point2<f64>], length: f64) -> Vec<Point2<f64>> {
+    let mut out = vec![pts[0]];
+    let mut walked = 0.0;
+    for w in pts.windows(2) {
+        let seg = (w[1] - w[0]).norm();
+        if walked + seg >= length {
+            out.push(w[0] + (w[1] - w[0]) * ((length - walked) / seg));
+            return out;
+        }
+        walked += seg;
+        out.push(w[1]);
+    }
+    out
+}
+
+/// Points of the polyline `pts` at equal arc-length steps of at most `spacing` — but never
+/// more than `max_gaps` steps — from its first point to its last (both included, exactly).
+pub(super) fn resample(pts: &[Point2<f64>], spacing: f64, max_gaps: usize) -> Vec<Point2<f64>> {
+    let total: f64 = pts.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
+    let gaps = (total / spacing - 1e-9).ceil().clamp(1.0, max_gaps as f64) as usize;
+    let step = total / gaps as f64;
+    let mut out = Vec::with_capacity(gaps + 1);
+    out.push(pts[0]);
+    let (mut walked, mut next) = (0.0, step);
+    for w in pts.windows(2) {
+        let seg = (w[1] - w[0]).norm();
+        while out.len() < gaps && next <= walked + seg {
+            out.push(w[0] + (w[1] - w[0]) * ((next - walked) / seg));
+            next += step;
+        }
+        walked += seg;
+    }
+    out.push(pts[pts.len() - 1]);
+    out
 }
 
 #[cfg(test)]

@@ -1,0 +1,275 @@
+//! The ends of a path: along the requested headings (the paper's eq. 12–14), or after a turn
+//! in place, which a differential drive (the paper's eq. 1) can make, when that is faster.
+//!
+//! The paper's end condition makes the curve leave the start along the start heading and
+//! reach the goal along the goal heading. Where a heading points away from the way the path
+//! goes, that forces a loop or a near-cusp within centimetres of the end. A differential
+//! drive can instead turn on the spot: then the curve leaves along its own first leg and the
+//! robot turns first ([`EndTurns::Rotate`]). [`EndTurns::Auto`] decides each end by the
+//! time to drive it under the speed profile, the turn included.
+
+use nalgebra::{Point2, Vector2};
+
+use super::options::PlanOptions;
+use super::taut;
+use crate::curve::{ArcLengthTable, Sample, Spline, heading_vector, sample};
+use crate::error::{End, Result};
+use crate::profile::{ProfileOptions, speed_profile};
+
+/// How the path meets the start and goal headings.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+#[non_exhaustive]
+pub enum EndTurns {
+    /// Each end separately, whichever is faster under the speed profile, the turn's duration
+    /// included: the default of the safe method.
+    Auto,
+    /// The paper's ends (eq. 12–14): the curve leaves and arrives along the headings; no
+    /// turn in place. The default of the paper's methods, so that they stay the paper's.
+    Curve,
+    /// Turns in place at both ends: the curve leaves along its first leg and arrives along
+    /// its last, and the robot turns from the start heading to the curve's and from the
+    /// curve's to the goal heading.
+    Rotate,
+}
+
+impl EndTurns {
+    /// Every mode.
+    pub const ALL: [EndTurns; 3] = [EndTurns::Auto, EndTurns::Curve, EndTurns::Rotate];
+
+    /// The lowercase name used by the CLI and in JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            EndTurns::Auto => "auto",
+            EndTurns::Curve => "curve",
+            EndTurns::Rotate => "rotate",
+        }
+    }
+}
+
+impl std::fmt::Display for EndTurns {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A turn in place at one end of the path.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Turn {
+    /// Where: at the start (before the curve) or at the goal (after it).
+    pub at: End,
+    /// The heading turned from (rad): the start heading, or the curve's end tangent.
+    pub from: f64,
+    /// The heading turned to (rad): the curve's start tangent, or the goal heading.
+    pub to: f64,
+    /// Its duration (s): the fastest turn in place from rest to rest
+    /// ([`ProfileOptions::turn_duration`]).
+    pub duration: f64,
+}
+
+impl Turn {
+    /// The turn from `from` to `to` at `at`, the short way round.
+    pub(super) fn new(at: End, from: f64, to: f64, profile: &ProfileOptions) -> Turn {
+        Turn {
+            at,
+            from,
+            to,
+            duration: profile.turn_duration(angle_between(from, to)),
+        }
+    }
+}
+
+/// The signed angle (rad, in (−π, π]) that turns heading `from` into heading `to`.
+pub(super) fn angle_between(from: f64, to: f64) -> f64 {
+    let (a, b) = (heading_vector(from), heading_vector(to));
+    a.perp(&b).atan2(a.dot(&b))
+}
+
+/// The direction (rad) in which the polyline `pts` leaves its first point (`from_start`) or
+/// reaches its last: along the chord to the point `reach` along it (its first or last leg
+/// where that is longer), so that a short hook at the end does not set the direction.
+pub(super) fn leg_heading(pts: &[Point2<f64>], from_start: bool, reach: f64) -> f64 {
+    let mut own: Vec<Point2<f64>> = pts.to_vec();
+    if !from_start {
+        own.reverse();
+    }
+    let stretch = taut::prefix(&own, reach);
+    let far = stretch[stretch.len() - 1];
+    let d: Vector2<f64> = if from_start {
+        far - own[0]
+    } else {
+        own[0] - far
+    };
+    d.y.atan2(d.x)
+}
+
+/// Headings closer than this (rad) are the same: no turn.
+const SAME_HEADING: f64 = 1e-9;
+
+/// The curve's end headings and the turns in place of a query.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Ends {
+    /// The heading the curve leaves the start along (rad).
+    pub start_heading: f64,
+    /// The heading the curve reaches the goal along (rad).
+    pub goal_heading: f64,
+    /// The turns in place, start first.
+    pub turns: Vec<Turn>,
+}
+
+/// The ends of a path along the polyline `path` (start to goal) with a turn in place at the
+/// ends `turn` says (start, goal) — where the requested heading is not the leg's already.
+pub(super) fn with_turns(
+    path: &[Point2<f64>],
+    start_heading: f64,
+    goal_heading: f64,
+    turn: [bool; 2],
+    reach: f64,
+    profile: &ProfileOptions,
+) -> Ends {
+    let mut ends = Ends {
+        start_heading,
+        goal_heading,
+        turns: Vec::new(),
+    };
+    if path.len() < 2 {
+        return ends;
+    }
+    let leg = leg_heading(path, true, reach);
+    if turn[0] && angle_between(start_heading, leg).abs() > SAME_HEADING {
+        ends.start_heading = leg;
+        ends.turns
+            .push(Turn::new(End::Start, start_heading, leg, profile));
+    }
+    let leg = leg_heading(path, false, reach);
+    if turn[1] && angle_between(leg, goal_heading).abs() > SAME_HEADING {
+        ends.goal_heading = leg;
+        ends.turns
+            .push(Turn::new(End::Goal, leg, goal_heading, profile));
+    }
+    ends
+}
+
+/// For [`EndTurns::Auto`]: at which ends (start, goal) of `curve` — a curve along `path`
+/// that meets both requested headings — to turn in place instead.
+///
+/// At each end the stretch of the curve's first (or last) `2 × spacing` decides. If it turns
+/// tighter than `max_curvature` somewhere, the robot turns in place: that is a near-cusp the
+/// speed profile would crawl through and no controller follows. Otherwise the time to drive
+/// the stretch from rest to full speed is compared with the time of the turn to the path's
+/// own direction plus the time to drive the same stretch of the path leaving along that
+/// direction (a curve through points of the path every `spacing`, which follows the path as
+/// the turned curve does), and the faster wins.
+pub(super) fn faster_to_turn(
+    curve: &Spline,
+    path: &[Point2<f64>],
+    spacing: f64,
+    reach: f64,
+    max_curvature: f64,
+    accuracy: f64,
+    profile: &ProfileOptions,
+) -> Result<[bool; 2]> {
+    let flying = profile
+        .clone()
+        .with_start_speed(0.0)
+        .with_end_speed(profile.max_speed());
+    let table = ArcLengthTable::new(curve, accuracy)?;
+    let total = table.total_length();
+    let stretch = (2.0 * spacing).min(total / 2.0);
+    let all = sample(curve, &table, (stretch / 64.0).min(0.01))?;
+    let mut turn = [false; 2];
+    for (k, at) in [End::Start, End::Goal].into_iter().enumerate() {
+        // The stretch from the end inwards (a goal stretch driven backwards: from rest to
+        // speed it takes as long).
+        let mut pts = path.to_vec();
+        let mut ends: Vec<Sample> = match at {
+            End::Start => all.iter().copied().take_while(|p| p.s <= stretch).collect(),
+            End::Goal => {
+                pts.reverse();
+                all.iter()
+                    .rev()
+                    .take_while(|p| p.s >= total - stretch)
+                    .map(|p| Sample {
+                        s: total - p.s,
+                        curvature: -p.curvature,
+                        ..*p
+                    })
+                    .collect()
+            }
+        };
+        if ends.len() < 2 {
+            continue;
+        }
+        ends.dedup_by(|b, a| b.s <= a.s);
+        let segs = curve.segments();
+        let heading = match at {
+            End::Start => segs[0].heading(0.0),
+            End::Goal => segs[segs.len() - 1].heading(1.0) + std::f64::consts::PI,
+        };
+        let leg = leg_heading(&pts, true, reach);
+        let angle = angle_between(heading, leg);
+        if angle.abs() <= SAME_HEADING {
+            continue;
+        }
+        if ends
+            .iter()
+            .any(|p| p.curvature.abs() > max_curvature || p.curvature.is_nan())
+        {
+            turn[k] = true;
+            continue;
+        }
+        let as_asked = speed_profile(&ends, &flying)?.travel_time;
+        let anchors = taut::resample(&taut::prefix(&pts, stretch), spacing, 64);
+        let far = leg_heading(&anchors[anchors.len() - 2..], true, f64::INFINITY);
+        let turned = Spline::fit(&anchors, leg, far)?;
+        let table = ArcLengthTable::new(&turned, accuracy)?;
+        let step = (table.total_length() / 64.0).min(0.01);
+        let driven = speed_profile(&sample(&turned, &table, step)?, &flying)?.travel_time;
+        turn[k] = profile.turn_duration(angle) + driven < as_asked;
+    }
+    Ok(turn)
+}
+
+/// Builds the curve along `path` for the requested headings with `make`, its ends decided
+/// by the options' [`EndTurns`]: turned or not as asked, or, for [`EndTurns::Auto`], built
+/// first along both headings and then again with turns wherever [`faster_to_turn`] says so.
+/// `curve` names the curve inside what `make` returns.
+pub(super) fn build<T>(
+    path: &[Point2<f64>],
+    start_heading: f64,
+    goal_heading: f64,
+    options: &PlanOptions,
+    curve: impl Fn(&T) -> &Spline,
+    mut make: impl FnMut(&Ends) -> Result<T>,
+) -> Result<(T, Ends)> {
+    let mode = options.end_turns();
+    let (reach, profile) = (options.end_reach(), options.profile());
+    let ends = with_turns(
+        path,
+        start_heading,
+        goal_heading,
+        [mode == EndTurns::Rotate; 2],
+        reach,
+        profile,
+    );
+    let first = make(&ends)?;
+    if mode != EndTurns::Auto {
+        return Ok((first, ends));
+    }
+    let turn = faster_to_turn(
+        curve(&first),
+        path,
+        options.spacing(),
+        reach,
+        options.end_curvature(),
+        options.accuracy(),
+        profile,
+    )?;
+    if turn == [false; 2] {
+        return Ok((first, ends));
+    }
+    let ends = with_turns(path, start_heading, goal_heading, turn, reach, profile);
+    Ok((make(&ends)?, ends))
+}
