@@ -10,8 +10,8 @@ use std::time::Instant;
 
 use c2path::nalgebra::Point2;
 use c2path::{
-    Error, Method, OccupancyGrid, PlanOptions, PlanReport, Planner, Pose, SearchAlgorithm,
-    SearchLattice, Searcher, Thresholds,
+    EndTurns, Error, FrontEnd, Method, OccupancyGrid, PlanOptions, PlanReport, Planner, Pose,
+    SearchAlgorithm, SearchLattice, Searcher, Thresholds,
 };
 use clap::{Parser, Subcommand};
 use serde_json::{Value, json};
@@ -84,6 +84,15 @@ struct PlanArgs {
     /// Arc-length step of the output samples (m).
     #[arg(long, default_value_t = PlanOptions::default().sample_step(), allow_hyphen_values = true)]
     sample_step: f64,
+    /// The safe method's front end: `taut` (the lattice path pulled taut) or `lattice` (the
+    /// paper's lattice staircase, refined).
+    #[arg(long, default_value = PlanOptions::default().front_end().name(), value_parser = parse_front_end)]
+    front_end: FrontEnd,
+    /// How the path meets the headings: `auto` (each end: a turn in place where faster, or
+    /// where the curve would turn tighter than 2/r), `curve` (the paper's ends, eq. 12–14) or
+    /// `rotate` (turns in place at both ends). Default: auto for safe, curve for the others.
+    #[arg(long, value_parser = parse_end_turns)]
+    end_turns: Option<EndTurns>,
     /// Write the result as JSON to FILE, or to stdout with `-`.
     #[arg(long, value_name = "FILE|-")]
     json: Option<String>,
@@ -242,6 +251,8 @@ fn run_plan(args: &PlanArgs) -> Result<(), Failure> {
         .with_spacing(args.spacing)
         .with_method(args.method)
         .with_sample_step(args.sample_step)
+        .with_front_end(args.front_end)
+        .with_end_turns(args.end_turns)
         .with_profile(args.profile.options());
     options.validate()?;
     let t0 = Instant::now();
@@ -302,6 +313,20 @@ fn write_outputs(json: Option<&str>, doc: &Value, summary: &str) -> Result<(), F
         None => println!("{summary}"),
     }
     Ok(())
+}
+
+fn parse_front_end(s: &str) -> Result<FrontEnd, String> {
+    FrontEnd::ALL
+        .into_iter()
+        .find(|f| f.name() == s)
+        .ok_or_else(|| format!("unknown front end `{s}` (expected one of: taut, lattice)"))
+}
+
+fn parse_end_turns(s: &str) -> Result<EndTurns, String> {
+    EndTurns::ALL
+        .into_iter()
+        .find(|m| m.name() == s)
+        .ok_or_else(|| format!("unknown end turns `{s}` (expected one of: auto, curve, rotate)"))
 }
 
 fn parse_algorithm(s: &str) -> Result<SearchAlgorithm, String> {

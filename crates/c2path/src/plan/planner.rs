@@ -240,7 +240,7 @@ impl Planner {
             .obstacles
             .check_spline(&spline, r, options.clearance())?;
         Ok(Smoothed {
-            search: SearchStats::of(&lattice, &path),
+            search: SearchStats::of(options.search(), &lattice, &path),
             waypoints,
             spline,
             clearance,

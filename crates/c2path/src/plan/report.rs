@@ -12,12 +12,14 @@ use crate::curve::{Sample, Spline};
 use crate::plan::SafeReport;
 use crate::profile::Profile;
 use crate::resample::Method;
-use crate::search::{LatticePath, SearchLattice};
+use crate::search::{LatticePath, SearchAlgorithm, SearchLattice};
 
 /// What the search stage did.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SearchStats {
+    /// The lattice search that ran (`"astar"`, `"jps"`).
+    pub algorithm: SearchAlgorithm,
     /// Search cell side `c` (m).
     pub cell_size: f64,
     /// Window side `k` (cells).
@@ -30,8 +32,13 @@ pub struct SearchStats {
 
 impl SearchStats {
     /// The statistics of `path`, found on `lattice`.
-    pub(crate) fn of(lattice: &SearchLattice, path: &LatticePath) -> Self {
+    pub(crate) fn of(
+        algorithm: SearchAlgorithm,
+        lattice: &SearchLattice,
+        path: &LatticePath,
+    ) -> Self {
         SearchStats {
+            algorithm,
             cell_size: lattice.cell_size(),
             window: lattice.window(),
             expanded: path.expanded,
@@ -174,6 +181,7 @@ mod tests {
         want.sort_unstable(); // a serde_json map is sorted
         assert_eq!(top, want);
         for nested in [
+            "/search/algorithm",
             "/search/cell_size",
             "/search/window",
             "/search/expanded",

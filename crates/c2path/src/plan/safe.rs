@@ -221,6 +221,10 @@ pub fn safe_smooth(
         FrontEnd::Taut => taut_search(planner, start, goal, options)?,
         FrontEnd::Lattice => search_with_margin(planner, start, goal, options)?,
     };
+    let algorithm = match front_end {
+        FrontEnd::Taut => SearchAlgorithm::Jps,
+        FrontEnd::Lattice => options.search(),
+    };
     let mut waypoints = path.waypoints(start.position, goal.position, lattice.cell_size());
     let delta = options.safety_margin();
     // Without the full margin the lattice path may touch walls in narrow passages: recentre
@@ -284,7 +288,7 @@ pub fn safe_smooth(
     report.margin = margin;
     report.pushed = pushed;
     Ok(SafeOutcome {
-        search: SearchStats::of(&lattice, &path),
+        search: SearchStats::of(algorithm, &lattice, &path),
         waypoints,
         spline,
         clearance,
