@@ -93,6 +93,10 @@ struct PlanArgs {
     /// `rotate` (turns in place at both ends). Default: auto for safe, curve for the others.
     #[arg(long, value_parser = parse_end_turns)]
     end_turns: Option<EndTurns>,
+    /// A bound K on the curvature (1/m): the path then has |κ| ≤ K everywhere, proven, or the
+    /// plan fails with exit code 3. Default: no bound.
+    #[arg(long, allow_hyphen_values = true)]
+    max_curvature: Option<f64>,
     /// Write the result as JSON to FILE, or to stdout with `-`.
     #[arg(long, value_name = "FILE|-")]
     json: Option<String>,
@@ -253,6 +257,7 @@ fn run_plan(args: &PlanArgs) -> Result<(), Failure> {
         .with_sample_step(args.sample_step)
         .with_front_end(args.front_end)
         .with_end_turns(args.end_turns)
+        .with_max_curvature(args.max_curvature)
         .with_profile(args.profile.options());
     options.validate()?;
     let t0 = Instant::now();

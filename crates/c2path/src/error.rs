@@ -122,6 +122,16 @@ pub enum Error {
         /// The budget.
         budget: usize,
     },
+    /// No curve within the curvature bound was found (see `PlanOptions::with_max_curvature`).
+    #[error("no path within max curvature {} 1/m (best found: {} 1/m at s = {:.3} m)", num(.limit), num(.best), .at)]
+    CurvatureBound {
+        /// The bound K (1/m).
+        limit: f64,
+        /// The lowest largest |κ| of the curves tried (1/m).
+        best: f64,
+        /// Where that curve's |κ| peaks (arc length, m).
+        at: f64,
+    },
     /// The anchors given to the spline fit are unusable.
     #[error("bad anchors: {reason}")]
     BadAnchors {
@@ -134,7 +144,7 @@ impl Error {
     /// A stable, machine-readable name of the variant, in kebab case: `"non-finite"`,
     /// `"out-of-range"`, `"outside-map"`, `"blocked"`, `"in-collision"`, `"no-path"`,
     /// `"start-equals-goal"`, `"map-too-large"`, `"empty-map"`, `"bad-map"`,
-    /// `"unknown-method"`, `"budget-exceeded"`, `"bad-anchors"`.
+    /// `"unknown-method"`, `"budget-exceeded"`, `"curvature-bound"`, `"bad-anchors"`.
     ///
     /// The skins use it instead of matching on variants: the browser binding's `Error.kind`,
     /// the Python package's `Error.kind`, the JSON of a failed plan. A name never changes once
@@ -153,6 +163,7 @@ impl Error {
             Error::BadMap { .. } => "bad-map",
             Error::UnknownMethod(..) => "unknown-method",
             Error::BudgetExceeded { .. } => "budget-exceeded",
+            Error::CurvatureBound { .. } => "curvature-bound",
             Error::BadAnchors { .. } => "bad-anchors",
         }
     }
@@ -168,12 +179,16 @@ impl Error {
     }
 
     /// True if the query is valid but has no path: an end where the robot does not fit
-    /// ([`Error::Blocked`], [`Error::InCollision`]) or a goal that cannot be reached
-    /// ([`Error::NoPath`]). The CLI exits with 3 for these, 2 for every other error.
+    /// ([`Error::Blocked`], [`Error::InCollision`]), a goal that cannot be reached
+    /// ([`Error::NoPath`]) or not within the curvature bound ([`Error::CurvatureBound`]). The
+    /// CLI exits with 3 for these, 2 for every other error.
     pub fn is_no_path(&self) -> bool {
         matches!(
             self,
-            Error::Blocked { .. } | Error::InCollision { .. } | Error::NoPath { .. }
+            Error::Blocked { .. }
+                | Error::InCollision { .. }
+                | Error::NoPath { .. }
+                | Error::CurvatureBound { .. }
         )
     }
 }
@@ -276,6 +291,15 @@ mod tests {
                 reason: String::new(),
             },
             Error::UnknownMethod(String::new(), ""),
+            Error::BudgetExceeded {
+                task: "",
+                budget: 0,
+            },
+            Error::CurvatureBound {
+                limit: 1.0,
+                best: 2.0,
+                at: 0.0,
+            },
             Error::BadAnchors {
                 reason: String::new(),
             },
@@ -290,7 +314,10 @@ mod tests {
             .filter(|e| e.is_no_path())
             .map(Error::kind)
             .collect();
-        assert_eq!(no_path, ["blocked", "in-collision", "no-path"]);
+        assert_eq!(
+            no_path,
+            ["blocked", "in-collision", "no-path", "curvature-bound"]
+        );
         let with_end = all.iter().filter(|e| e.end() == Some(End::Goal)).count();
         assert_eq!(with_end, 3);
     }

@@ -74,6 +74,7 @@ impl From<Pose> for [f64; 3] {
 /// | `max_refinements` | 6 | refinement rounds of the safe method |
 /// | `front_end` | [`FrontEnd::Taut`] | how the safe method finds the path it smooths |
 /// | `end_turns` | auto for safe, curve for the others | turns in place at the ends ([`EndTurns`]) |
+/// | `max_curvature` | none | a proven bound K on \|κ\| (1/m) |
 /// | `clearance` | [`ClearanceOptions::default`] | settings of the certified check |
 /// | `sample_step` | 0.01 m | arc-length step of the output samples |
 /// | `accuracy` | [`DEFAULT_ACCURACY`] | arc-length table accuracy (m) |
@@ -98,6 +99,7 @@ pub struct PlanOptions {
     max_refinements: usize,
     front_end: FrontEnd,
     end_turns: Option<EndTurns>,
+    max_curvature: Option<f64>,
     clearance: ClearanceOptions,
     profile: ProfileOptions,
 }
@@ -116,6 +118,7 @@ impl Default for PlanOptions {
             max_refinements: DEFAULT_MAX_REFINEMENTS,
             front_end: FrontEnd::default(),
             end_turns: None,
+            max_curvature: None,
             clearance: ClearanceOptions::default(),
             profile: ProfileOptions::default(),
         }
@@ -189,6 +192,18 @@ impl PlanOptions {
     /// for the paper's methods.
     pub fn with_end_turns(mut self, mode: impl Into<Option<EndTurns>>) -> Self {
         self.end_turns = mode.into();
+        self
+    }
+
+    /// Sets a bound K (1/m) on the curvature: every returned curve then has |κ(s)| ≤ K
+    /// everywhere, proven with the exact maximum ([`Spline::max_abs_curvature`]), with its
+    /// clearance certified as well; `None` (the default): no bound. The safe method widens its
+    /// turns and spaces its anchors out until both hold; a plan that cannot meet the bound
+    /// fails with [`Error::CurvatureBound`].
+    ///
+    /// [`Spline::max_abs_curvature`]: crate::Spline::max_abs_curvature
+    pub fn with_max_curvature(mut self, limit: impl Into<Option<f64>>) -> Self {
+        self.max_curvature = limit.into();
         self
     }
 
@@ -268,9 +283,11 @@ impl PlanOptions {
     }
 
     /// The tightest curvature (1/m) [`EndTurns::Auto`] accepts at an end before it turns in
-    /// place instead: 2/r, a turning radius of half the robot's radius.
+    /// place instead: 2/r, a turning radius of half the robot's radius, or the curvature
+    /// bound if that is tighter.
     pub fn end_curvature(&self) -> f64 {
-        2.0 / self.robot_radius
+        let own = 2.0 / self.robot_radius;
+        self.max_curvature.map_or(own, |k| k.min(own))
     }
 
     /// How the path meets the headings, the method's default unless set.
@@ -279,6 +296,11 @@ impl PlanOptions {
             Method::Safe => EndTurns::Auto,
             _ => EndTurns::Curve,
         })
+    }
+
+    /// The curvature bound (1/m), if one is set.
+    pub fn max_curvature(&self) -> Option<f64> {
+        self.max_curvature
     }
 
     /// The certified clearance check's settings.
@@ -310,6 +332,9 @@ impl PlanOptions {
                     expected: "must be in [0, robot radius]",
                 });
             }
+        }
+        if let Some(k) = self.max_curvature {
+            positive("max curvature", k)?;
         }
         if self.max_refinements > 64 {
             return Err(Error::OutOfRange {

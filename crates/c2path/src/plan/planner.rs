@@ -181,6 +181,16 @@ impl Planner {
             turns,
         } = smoothed;
         let table = ArcLengthTable::new(&spline, options.accuracy())?;
+        if let Some(limit) = options.max_curvature() {
+            let peak = spline.max_abs_curvature_at();
+            if peak.value > limit || peak.value.is_nan() {
+                return Err(Error::CurvatureBound {
+                    limit,
+                    best: peak.value,
+                    at: table.length_at(peak.segment, peak.u).unwrap_or(0.0),
+                });
+            }
+        }
         let samples = sample(&spline, &table, options.sample_step())?;
         let mut profile = speed_profile(&samples, options.profile())?;
         // The turns in place: the robot starts driving after the start turn and arrives

@@ -217,8 +217,9 @@ pub fn safe_smooth(
     planner.check_query(start, goal, options)?;
     let r = options.robot_radius();
     let front_end = options.front_end();
+    let delta = options.safety_margin();
     let (lattice, path, margin) = match front_end {
-        FrontEnd::Taut => taut_search(planner, start, goal, options)?,
+        FrontEnd::Taut => taut_search(planner, start, goal, options, &[delta, delta / 4.0, 0.0])?,
         FrontEnd::Lattice => search_with_margin(planner, start, goal, options)?,
     };
     let algorithm = match front_end {
@@ -226,7 +227,6 @@ pub fn safe_smooth(
         FrontEnd::Lattice => options.search(),
     };
     let mut waypoints = path.waypoints(start.position, goal.position, lattice.cell_size());
-    let delta = options.safety_margin();
     // Without the full margin the lattice path may touch walls in narrow passages: recentre
     // it there first, so that the curve has the passage's slack to work with (the lattice
     // front end, as before issue 13, only without any margin).
@@ -242,48 +242,47 @@ pub fn safe_smooth(
     // A push may bring a waypoint within rounding of its neighbour: the curve refines the
     // polyline, which the duplicate does not change, and the fit would refuse it.
     waypoints.dedup_by(|b, a| (*b - *a).norm() <= DUPLICATE_TOLERANCE);
-    if front_end == FrontEnd::Taut {
-        // Taut at r + δ wherever the lattice path had that much, and never less than it had.
-        waypoints = taut::pull(&waypoints, planner.obstacles(), r + delta);
-    }
-    let base = Refinement {
-        start_heading: start.heading,
-        goal_heading: goal.heading,
-        spacing: options.spacing(),
-        robot_radius: r,
-        accuracy: options.accuracy(),
-        obstacles: planner.obstacles(),
-        clearance: options.clearance(),
-        max_refinements: options.max_refinements(),
-        along: (front_end == FrontEnd::Taut).then(|| taut_spacing(options)),
+    let smooth = |widen: f64, waypoints: &[Point2<f64>]| {
+        Smoothing {
+            planner,
+            start,
+            goal,
+            options,
+            cell: lattice.cell_size(),
+            widen,
+        }
+        .run(waypoints)
     };
-    // The refinement fits through the polyline and refines towards it in steps of its
-    // waypoints: a taut polyline is given evenly spaced points first, r/4 apart (or closer,
-    // one per lattice cell), so that the steps are short and its rounded corners kept.
-    let polyline = match front_end {
-        FrontEnd::Taut => taut::resample(
-            &waypoints,
-            lattice.cell_size().min(r / 4.0),
-            MAX_ANCHORS / 8,
-        ),
-        FrontEnd::Lattice => waypoints.clone(),
-    };
-    let (refined, ends) = ends::build(
-        &waypoints,
-        start.heading,
-        goal.heading,
-        options,
-        |r: &(Spline, ClearanceReport, SafeReport)| &r.0,
-        |ends| {
-            let input = Refinement {
-                start_heading: ends.start_heading,
-                goal_heading: ends.goal_heading,
-                ..base
+    let mut best = smooth(1.0, &waypoints)?;
+    // A curvature bound: wider turns (the lattice searched, and its path pulled taut, with
+    // 2δ, 4δ, 8δ, where the map allows) until the bound is proven, or none meets it; the
+    // curve with the lowest peak is kept for the error. (Sparser anchors were tried too: they
+    // cut the corners deeper, the refinement then packs anchors there, and the peaks rose.)
+    if let (Some(limit), FrontEnd::Taut) = (options.max_curvature(), front_end) {
+        for widen in [2.0, 4.0, 8.0] {
+            if best.within(limit) {
+                break;
+            }
+            let Ok((wide, path, _)) = taut_search(planner, start, goal, options, &[widen * delta])
+            else {
+                break;
             };
-            refine(&polyline, &input)
-        },
-    )?;
-    let (spline, clearance, mut report) = refined;
+            let wide = path.waypoints(start.position, goal.position, wide.cell_size());
+            let wider = smooth(widen, &wide)?;
+            if wider.clearance.certified
+                && (!best.clearance.certified || wider.peak().value < best.peak().value)
+            {
+                best = wider;
+            }
+        }
+    }
+    let Smoothed {
+        waypoints,
+        spline,
+        clearance,
+        mut report,
+        turns,
+    } = best;
     report.front_end = front_end;
     report.margin = margin;
     report.pushed = pushed;
@@ -293,8 +292,100 @@ pub fn safe_smooth(
         spline,
         clearance,
         report,
-        turns: ends.turns,
+        turns,
     })
+}
+
+/// One smoothing of the safe method's path: taut at r + `widen` δ (the taut front end), the
+/// ends decided, the curve refined until certified.
+struct Smoothing<'a> {
+    planner: &'a Planner,
+    start: Pose,
+    goal: Pose,
+    options: &'a PlanOptions,
+    /// The lattice's cell size.
+    cell: f64,
+    /// How many times the safety margin the taut path keeps (1 by default; more for wider
+    /// turns under a curvature bound).
+    widen: f64,
+}
+
+/// What one [`Smoothing`] gives.
+struct Smoothed {
+    waypoints: Vec<Point2<f64>>,
+    spline: Spline,
+    clearance: ClearanceReport,
+    report: SafeReport,
+    turns: Vec<Turn>,
+}
+
+impl Smoothed {
+    /// The curve's exact largest |κ| and where.
+    fn peak(&self) -> crate::curve::SplineCurvatureMax {
+        self.spline.max_abs_curvature_at()
+    }
+
+    /// True if the curve is certified and its |κ| is at most `limit` everywhere.
+    fn within(&self, limit: f64) -> bool {
+        self.clearance.certified && self.peak().value <= limit
+    }
+}
+
+impl Smoothing<'_> {
+    fn run(&self, lattice_waypoints: &[Point2<f64>]) -> Result<Smoothed> {
+        let (options, obstacles) = (self.options, self.planner.obstacles());
+        let r = options.robot_radius();
+        let front_end = options.front_end();
+        let delta = options.safety_margin();
+        let waypoints = match front_end {
+            // Taut at r + δ wherever the lattice path had that much, and never less than it
+            // had.
+            FrontEnd::Taut => taut::pull(lattice_waypoints, obstacles, r + self.widen * delta),
+            FrontEnd::Lattice => lattice_waypoints.to_vec(),
+        };
+        let base = Refinement {
+            start_heading: self.start.heading,
+            goal_heading: self.goal.heading,
+            spacing: options.spacing(),
+            robot_radius: r,
+            accuracy: options.accuracy(),
+            obstacles,
+            clearance: options.clearance(),
+            max_refinements: options.max_refinements(),
+            along: (front_end == FrontEnd::Taut)
+                .then(|| taut_spacing(options)),
+        };
+        // The refinement fits through the polyline and refines towards it in steps of its
+        // waypoints: a taut polyline is given evenly spaced points first, r/4 apart (or
+        // closer, one per lattice cell), so that the steps are short and its rounded corners
+        // kept.
+        let polyline = match front_end {
+            FrontEnd::Taut => taut::resample(&waypoints, self.cell.min(r / 4.0), MAX_ANCHORS / 8),
+            FrontEnd::Lattice => waypoints.clone(),
+        };
+        let ((spline, clearance, report), ends) = ends::build(
+            &waypoints,
+            self.start.heading,
+            self.goal.heading,
+            options,
+            |r: &(Spline, ClearanceReport, SafeReport)| &r.0,
+            |ends| {
+                let input = Refinement {
+                    start_heading: ends.start_heading,
+                    goal_heading: ends.goal_heading,
+                    ..base
+                };
+                refine(&polyline, &input)
+            },
+        )?;
+        Ok(Smoothed {
+            waypoints,
+            spline,
+            clearance,
+            report,
+            turns: ends.turns,
+        })
+    }
 }
 
 /// The safe method's search: if the plain lattice connects the poses, the lattice inflated
@@ -345,6 +436,7 @@ fn taut_search(
     start: Pose,
     goal: Pose,
     options: &PlanOptions,
+    margins: &[f64],
 ) -> Result<(Arc<SearchLattice>, LatticePath, f64)> {
     let (a, b) = (start.position, goal.position);
     let r = options.robot_radius();
@@ -356,8 +448,6 @@ fn taut_search(
     let cell = options
         .cell_size_set()
         .unwrap_or(grid.resolution() * per_cell);
-    let delta = options.safety_margin();
-    let margins = [delta, delta / 4.0, 0.0];
     let mut last = None;
     for (k, &margin) in margins.iter().enumerate() {
         if k > 0 && margin == margins[k - 1] {
