@@ -210,7 +210,7 @@ fn maze() {
             no_slack: 0,
             certified: 60,
             collide: [48, 42, 46],
-            median_ratio: 0.125,
+            median_ratio: 0.126,
         },
     );
 }
@@ -226,7 +226,7 @@ fn turtlebot3_world() {
             no_slack: 0,
             certified: 60,
             collide: [6, 31, 10],
-            median_ratio: 0.105,
+            median_ratio: 0.103,
         },
     );
 }
@@ -258,7 +258,7 @@ fn arena() {
             no_slack: 0,
             certified: 60,
             collide: [32, 22, 25],
-            median_ratio: 0.052,
+            median_ratio: 0.048,
         },
     );
 }
@@ -292,7 +292,7 @@ fn maze512() {
             no_slack: 0,
             certified: 47,
             collide: [47, 46, 47],
-            median_ratio: 0.198,
+            median_ratio: 0.222,
         },
     );
 }
@@ -309,7 +309,7 @@ fn room64() {
             no_slack: 0,
             certified: 60,
             collide: [59, 59, 57],
-            median_ratio: 0.104,
+            median_ratio: 0.074,
         },
     );
 }

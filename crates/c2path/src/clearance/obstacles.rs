@@ -176,6 +176,12 @@ impl Obstacles {
         self.hull_distance(&[v(a), v(b)], f64::INFINITY)
     }
 
+    /// `min(segment_distance(a, b), cap)`, faster than the full distance where the segment
+    /// is farther than `cap` from everything (finite coordinates only).
+    pub(crate) fn segment_distance_within(&self, a: Point2<f64>, b: Point2<f64>, cap: f64) -> f64 {
+        self.hull_distance(&[v(a), v(b)], cap)
+    }
+
     /// True iff a disk of radius `r` swept along the segment `ab` clears every obstacle: every
     /// point of the segment is at distance ≥ `r − TOUCH_TOLERANCE` (touching counts as clear).
     ///

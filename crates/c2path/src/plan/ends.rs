@@ -12,7 +12,7 @@ use nalgebra::{Point2, Vector2};
 
 use super::options::PlanOptions;
 use super::taut;
-use crate::curve::{ArcLengthTable, Sample, Spline, heading_vector, sample};
+use crate::curve::{ArcLengthTable, CubicBezier, Sample, Spline, heading_vector, sample};
 use crate::error::{End, Result};
 use crate::profile::{ProfileOptions, speed_profile};
 
@@ -175,39 +175,51 @@ pub(super) fn faster_to_turn(
         .clone()
         .with_start_speed(0.0)
         .with_end_speed(profile.max_speed());
-    let table = ArcLengthTable::new(curve, accuracy)?;
-    let total = table.total_length();
-    let stretch = (2.0 * spacing).min(total / 2.0);
-    let all = sample(curve, &table, (stretch / 64.0).min(0.01))?;
+    let segs = curve.segments();
+    let total: f64 = segs.iter().map(|b| b.control_polygon_length()).sum();
+    let span = (2.0 * spacing).min(total / 2.0);
     let mut turn = [false; 2];
     for (k, at) in [End::Start, End::Goal].into_iter().enumerate() {
         // The stretch from the end inwards (a goal stretch driven backwards: from rest to
-        // speed it takes as long).
+        // speed it takes as long): the end's segments up to `span` of their control polygons
+        // (at least as long as the curve), sampled on their own.
         let mut pts = path.to_vec();
-        let mut ends: Vec<Sample> = match at {
-            End::Start => all.iter().copied().take_while(|p| p.s <= stretch).collect(),
+        let mut taken = 0.0;
+        let count = segs
+            .iter()
+            .take_while(|b| {
+                let more = taken < span;
+                taken += b.control_polygon_length();
+                more
+            })
+            .count()
+            .max(1);
+        let part: Vec<CubicBezier> = match at {
+            End::Start => segs[..count].to_vec(),
             End::Goal => {
                 pts.reverse();
-                all.iter()
+                segs[segs.len() - count..]
+                    .iter()
                     .rev()
-                    .take_while(|p| p.s >= total - stretch)
-                    .map(|p| Sample {
-                        s: total - p.s,
-                        curvature: -p.curvature,
-                        ..*p
+                    .map(|b| {
+                        let [p0, p1, p2, p3] = b.points;
+                        CubicBezier::new(p3, p2, p1, p0)
                     })
                     .collect()
             }
         };
+        let part = Spline::from_segments(part)?;
+        let table = ArcLengthTable::new(&part, accuracy)?;
+        let stretch = table.total_length().min(span);
+        let mut ends: Vec<Sample> = sample(&part, &table, (stretch / 64.0).min(0.01))?
+            .into_iter()
+            .take_while(|p| p.s <= stretch)
+            .collect();
         if ends.len() < 2 {
             continue;
         }
         ends.dedup_by(|b, a| b.s <= a.s);
-        let segs = curve.segments();
-        let heading = match at {
-            End::Start => segs[0].heading(0.0),
-            End::Goal => segs[segs.len() - 1].heading(1.0) + std::f64::consts::PI,
-        };
+        let heading = part.segments()[0].heading(0.0);
         let leg = leg_heading(&pts, true, reach);
         let angle = angle_between(heading, leg);
         if angle.abs() <= SAME_HEADING {

@@ -242,7 +242,7 @@ pub fn safe_smooth(
     // A push may bring a waypoint within rounding of its neighbour: the curve refines the
     // polyline, which the duplicate does not change, and the fit would refuse it.
     waypoints.dedup_by(|b, a| (*b - *a).norm() <= DUPLICATE_TOLERANCE);
-    let smooth = |widen: f64, waypoints: &[Point2<f64>]| {
+    let smooth = |widen: f64, known: f64, waypoints: &[Point2<f64>]| {
         Smoothing {
             planner,
             start,
@@ -250,10 +250,12 @@ pub fn safe_smooth(
             options,
             cell: lattice.cell_size(),
             widen,
+            known,
         }
         .run(waypoints)
     };
-    let mut best = smooth(1.0, &waypoints)?;
+    let known = if pushed > 0 { 0.0 } else { r + margin };
+    let mut best = smooth(1.0, known, &waypoints)?;
     // A curvature bound: wider turns (the lattice searched, and its path pulled taut, with
     // 2δ, 4δ, 8δ, where the map allows) until the bound is proven, or none meets it; the
     // curve with the lowest peak is kept for the error. (Sparser anchors were tried too: they
@@ -268,7 +270,7 @@ pub fn safe_smooth(
                 break;
             };
             let wide = path.waypoints(start.position, goal.position, wide.cell_size());
-            let wider = smooth(widen, &wide)?;
+            let wider = smooth(widen, r + widen * delta, &wide)?;
             if wider.clearance.certified
                 && (!best.clearance.certified || wider.peak().value < best.peak().value)
             {
@@ -308,6 +310,9 @@ struct Smoothing<'a> {
     /// How many times the safety margin the taut path keeps (1 by default; more for wider
     /// turns under a curvature bound).
     widen: f64,
+    /// The clearance every interior waypoint has: r + the lattice's margin (0 after a push,
+    /// which moves them).
+    known: f64,
 }
 
 /// What one [`Smoothing`] gives.
@@ -340,7 +345,12 @@ impl Smoothing<'_> {
         let waypoints = match front_end {
             // Taut at r + δ wherever the lattice path had that much, and never less than it
             // had.
-            FrontEnd::Taut => taut::pull(lattice_waypoints, obstacles, r + self.widen * delta),
+            FrontEnd::Taut => taut::pull(
+                lattice_waypoints,
+                obstacles,
+                r + self.widen * delta,
+                self.known,
+            ),
             FrontEnd::Lattice => lattice_waypoints.to_vec(),
         };
         let base = Refinement {
@@ -352,8 +362,7 @@ impl Smoothing<'_> {
             obstacles,
             clearance: options.clearance(),
             max_refinements: options.max_refinements(),
-            along: (front_end == FrontEnd::Taut)
-                .then(|| taut_spacing(options)),
+            along: (front_end == FrontEnd::Taut).then(|| taut_spacing(options)),
         };
         // The refinement fits through the polyline and refines towards it in steps of its
         // waypoints: a taut polyline is given evenly spaced points first, r/4 apart (or

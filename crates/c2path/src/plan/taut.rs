@@ -30,11 +30,12 @@ use crate::curve::DUPLICATE_TOLERANCE;
 /// leaves the polygon within 0.9 % of ρ of the corner's circle.
 const SPLIT_ANGLE: f64 = 15.0 * std::f64::consts::PI / 180.0;
 
-/// Rounding rounds: each halves the turn per vertex (90° → 11°).
-const ROUNDS: usize = 3;
+/// Rounding rounds: each halves the turn per vertex (90° → 22°).
+const ROUNDS: usize = 2;
 
-/// Sliding passes over the polyline per round.
-const PASSES: usize = 3;
+/// Sliding passes over the polyline per round (each slides only what its last moves
+/// unsettled).
+const PASSES: usize = 4;
 
 /// Bisection steps of one slide: the vertex is placed to 2⁻⁸ of its way to the chord.
 const BISECTIONS: usize = 8;
@@ -61,33 +62,62 @@ impl Clear<'_> {
         let need = a.1.min(b.1);
         need > 0.0 && matches!(self.obstacles.segment_clear(a.0, b.0, need), Ok(true))
     }
+
+    /// How much more than its required clearance the segment `ab` keeps (negative where it
+    /// comes too close), capped at `cap`.
+    fn slack(&self, a: Point, b: Point, cap: f64) -> f64 {
+        let need = a.1.min(b.1);
+        self.obstacles.segment_distance_within(a.0, b.0, need + cap) - need
+    }
 }
 
 /// The lattice path `waypoints` (start, lattice positions, goal) pulled taut at clearance
-/// `rho`; see the module docs. The first and last points stay the start and the goal; no
-/// two consecutive points coincide.
-pub(super) fn pull(waypoints: &[Point2<f64>], obstacles: &Obstacles, rho: f64) -> Vec<Point2<f64>> {
+/// `rho`; see the module docs. `known` is a clearance every interior waypoint is known to
+/// have (r + the lattice's margin; 0 if nothing is known). The first and last points stay
+/// the start and the goal; no two consecutive points coincide.
+pub(super) fn pull(
+    waypoints: &[Point2<f64>],
+    obstacles: &Obstacles,
+    rho: f64,
+    known: f64,
+) -> Vec<Point2<f64>> {
     let clear = Clear { obstacles, rho };
-    let mut pts: Vec<Point> = waypoints.iter().map(|&p| (p, clear.need(p))).collect();
+    let last = waypoints.len().saturating_sub(1);
+    // Straight runs of the lattice path are clear as they are: only where it turns do its
+    // points matter.
+    let mut pts: Vec<Point> = Vec::with_capacity(waypoints.len());
+    for (i, &p) in waypoints.iter().enumerate() {
+        let inner = i > 0 && i < last;
+        if inner && i + 1 < waypoints.len() {
+            let (u, w) = (p - waypoints[i - 1], waypoints[i + 1] - p);
+            if u.perp(&w).abs() <= 1e-12 * u.norm() * w.norm() && u.dot(&w) > 0.0 {
+                continue;
+            }
+        }
+        let need = if inner && known >= rho {
+            rho
+        } else {
+            clear.need(p)
+        };
+        pts.push((p, need));
+    }
     pts.dedup_by(|b, a| (b.0 - a.0).norm() <= DUPLICATE_TOLERANCE);
     if pts.len() <= 2 {
         return pts.into_iter().map(|p| p.0).collect();
     }
     let mut path = shortcut(&pts, &clear);
-    let mut fresh = vec![false; path.len()];
+    let mut flags = vec![Flag::Dirty; path.len()];
     for round in 0..=ROUNDS {
         if round > 0 {
+            // The split vertices slide first, towards their new neighbours' chord; only then
+            // may the new neighbours (fresh for one pass) go.
             match split(&path, &clear) {
-                Some((p, f)) => (path, fresh) = (p, f),
+                Some((p, f)) => (path, flags) = (p, f),
                 None => break,
             }
-            // The split vertices first, towards their new neighbours' chord; only then may
-            // the new neighbours go.
-            slide(&mut path, &mut fresh, &clear);
-            fresh.fill(false);
         }
         for _ in 0..PASSES {
-            if !slide(&mut path, &mut fresh, &clear) {
+            if !slide(&mut path, &mut flags, &clear) {
                 break;
             }
         }
@@ -135,22 +165,41 @@ fn shortcut(pts: &[Point], clear: &Clear) -> Vec<Point> {
     out
 }
 
-/// Step 2, one pass: every interior vertex that is not `fresh` goes if its neighbours see
-/// each other, else it slides towards the nearest point of their chord as far as its
-/// segments stay clear. Returns whether anything moved by more than a micrometre.
-fn slide(path: &mut Vec<Point>, fresh: &mut Vec<bool>, clear: &Clear) -> bool {
-    let mut moved = false;
+/// What a vertex needs in the next sliding pass.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Flag {
+    /// Just added by a split: left alone for one pass (its corner vertex moves first).
+    Fresh,
+    /// It or a neighbour moved: slide it again.
+    Dirty,
+    /// Neither it nor its neighbours moved since it last slid: nothing to gain.
+    Settled,
+}
+
+/// Step 2, one pass: every dirty interior vertex goes if its neighbours see each other, else
+/// it slides towards the nearest point of their chord as far as its segments stay clear.
+/// Returns whether any vertex is left to slide.
+fn slide(path: &mut Vec<Point>, flags: &mut Vec<Flag>, clear: &Clear) -> bool {
     let mut i = 1;
     while i + 1 < path.len() {
-        if fresh[i] {
-            i += 1;
-            continue;
+        match flags[i] {
+            Flag::Fresh => {
+                flags[i] = Flag::Dirty;
+                i += 1;
+                continue;
+            }
+            Flag::Settled => {
+                i += 1;
+                continue;
+            }
+            Flag::Dirty => {}
         }
         let (a, v, b) = (path[i - 1], path[i], path[i + 1]);
         if clear.segment(a, b) {
             path.remove(i);
-            fresh.remove(i);
-            moved = true;
+            flags.remove(i);
+            flags[i - 1] = dirty(flags[i - 1]);
+            flags[i] = dirty(flags[i]);
             continue;
         }
         // Towards the nearest point of the chord; where that is an end of the chord (the
@@ -165,27 +214,55 @@ fn slide(path: &mut Vec<Point>, fresh: &mut Vec<bool>, clear: &Clear) -> bool {
             [Some(nearest), Some(middle)]
         };
         let length = |p: Point2<f64>| (p - a.0).norm() + (b.0 - p).norm();
+        let cap = clear.rho;
+        // The slack of the two segments with the vertex at `p`: ≥ 0 where it may go.
+        let slack = |p: Point2<f64>| {
+            let q = (p, v.1);
+            clear.slack(a, q, cap).min(clear.slack(q, b, cap))
+        };
         let mut best = (length(v.0), v.0);
         for target in targets.into_iter().flatten() {
-            let (mut lo, mut hi) = (0.0, 1.0);
-            for _ in 0..BISECTIONS {
-                let mid = 0.5 * (lo + hi);
-                let q = (v.0 + (target - v.0) * mid, v.1);
-                if clear.segment(a, q) && clear.segment(q, b) {
-                    lo = mid;
-                } else {
-                    hi = mid;
+            // All the way if nothing is in between, else the last feasible point of a
+            // bracketing root search (Illinois regula falsi) on the slack: where the
+            // segments come to touch the corner they turn around.
+            let s1 = slack(target);
+            let lo = if s1 >= 0.0 {
+                1.0
+            } else {
+                let (mut lo, mut hi) = ((0.0, slack(v.0).max(0.0)), (1.0, s1));
+                for _ in 0..BISECTIONS {
+                    let t = if lo.1 > hi.1 {
+                        lo.0 + (hi.0 - lo.0) * lo.1 / (lo.1 - hi.1)
+                    } else {
+                        0.5 * (lo.0 + hi.0)
+                    };
+                    let t = t.clamp(lo.0 + 1e-3 * (hi.0 - lo.0), hi.0 - 1e-3 * (hi.0 - lo.0));
+                    let st = slack(v.0 + (target - v.0) * t);
+                    if st >= 0.0 {
+                        lo = (t, st);
+                        hi.1 *= 0.5;
+                    } else {
+                        hi = (t, st);
+                        lo.1 *= 0.5;
+                    }
+                    if (hi.0 - lo.0) * (target - v.0).norm() < 1e-4 {
+                        break;
+                    }
                 }
-            }
+                lo.0
+            };
             let p = v.0 + (target - v.0) * lo;
             if lo > 0.0 && length(p) < best.0 {
                 best = (length(p), p);
             }
         }
-        if best.1 != v.0 {
+        if (best.1 - v.0).norm() > 1e-6 {
             // The vertex keeps the clearance it had to keep: sliding never trades it away.
-            moved |= (best.1 - v.0).norm() > 1e-6;
             path[i] = (best.1, v.1);
+            flags[i - 1] = dirty(flags[i - 1]);
+            flags[i + 1] = dirty(flags[i + 1]);
+        } else {
+            flags[i] = Flag::Settled;
         }
         i += 1;
     }
@@ -195,23 +272,30 @@ fn slide(path: &mut Vec<Point>, fresh: &mut Vec<bool>, clear: &Clear) -> bool {
         if (path[k].0 - path[k - 1].0).norm() <= DUPLICATE_TOLERANCE {
             let drop = if k + 1 == path.len() { k - 1 } else { k };
             path.remove(drop);
-            fresh.remove(drop);
+            flags.remove(drop);
         } else {
             k += 1;
         }
     }
-    moved
+    flags[1..flags.len().saturating_sub(1)]
+        .iter()
+        .any(|&f| f != Flag::Settled)
 }
 
-/// Step 3 (the new points marked fresh): gives every vertex turning by more than [`SPLIT_ANGLE`] two neighbours on its
+/// A neighbour of a vertex that moved: dirty, unless it waits its turn as fresh.
+fn dirty(f: Flag) -> Flag {
+    if f == Flag::Fresh { f } else { Flag::Dirty }
+}
+
+/// Step 3: gives every vertex turning by more than [`SPLIT_ANGLE`] two (fresh) neighbours on its
 /// segments, a quarter of the shorter segment away (at most ρ): the polyline is unchanged
 /// (so still clear), and the next slides round the corner with three vertices instead of
 /// one. Returns whether any vertex was split.
-fn split(path: &[Point], clear: &Clear) -> Option<(Vec<Point>, Vec<bool>)> {
+fn split(path: &[Point], clear: &Clear) -> Option<(Vec<Point>, Vec<Flag>)> {
     let mut out = Vec::with_capacity(3 * path.len());
     let mut fresh = Vec::with_capacity(3 * path.len());
     out.push(path[0]);
-    fresh.push(false);
+    fresh.push(Flag::Settled);
     let mut any = false;
     for w in path.windows(3) {
         let (a, v, b) = (w[0].0, w[1].0, w[2].0);
@@ -219,7 +303,7 @@ fn split(path: &[Point], clear: &Clear) -> Option<(Vec<Point>, Vec<bool>)> {
         let turn = u.perp(&t).atan2(u.dot(&t)).abs();
         if turn <= SPLIT_ANGLE {
             out.push(w[1]);
-            fresh.push(false);
+            fresh.push(Flag::Settled);
             continue;
         }
         let d = (0.25 * u.norm().min(t.norm())).min(clear.rho);
@@ -227,11 +311,11 @@ fn split(path: &[Point], clear: &Clear) -> Option<(Vec<Point>, Vec<bool>)> {
         let q = v + t.normalize() * d;
         // On the segments, so they keep what those segments keep.
         out.extend([(p, w[0].1.min(w[1].1)), w[1], (q, w[1].1.min(w[2].1))]);
-        fresh.extend([true, false, true]);
+        fresh.extend([Flag::Fresh, Flag::Dirty, Flag::Fresh]);
         any = true;
     }
     out.push(path[path.len() - 1]);
-    fresh.push(false);
+    fresh.push(Flag::Settled);
     any.then_some((out, fresh))
 }
 
@@ -303,7 +387,7 @@ mod tests {
             Point2::new(3.0, 1.5),
             Point2::new(3.5, 1.0),
         ];
-        let taut = pull(&w, &obstacles, rho);
+        let taut = pull(&w, &obstacles, rho, 0.0);
         assert_eq!(taut.first(), w.first());
         assert_eq!(taut.last(), w.last());
         for s in taut.windows(2) {
@@ -323,8 +407,10 @@ mod tests {
         let geodesic = 2.0 * (tangent + rho * arc) + 0.4;
         let got = length(&taut);
         assert!(got >= geodesic - 1e-6, "{got} < {geodesic}");
+        // The polygon keeps each corner's circle within ρ(1 − cos(θ/2)) for a turn θ per
+        // vertex (22.5° after two rounds): a few millimetres in all.
         assert!(
-            got <= geodesic + 0.01 * rho,
+            got <= geodesic + 0.02 * rho,
             "{got} vs {geodesic}: {taut:?}"
         );
     }
