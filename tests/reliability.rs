@@ -1081,8 +1081,17 @@ proptest! {
         let options = PlanOptions::default().with_robot_radius(r).with_cell_size(c).with_spacing(h).with_sample_step(ds).with_method(method);
         match Planner::new(g).plan(start, goal, &options) {
             Ok(plan) => {
-                // The plan's own anchors, not the spline's (which would compare with itself).
-                assert_c2(&plan.spline, &plan.anchors, start.heading, goal.heading);
+                // The plan's own anchors, not the spline's (which would compare with itself);
+                // the curve leaves along the start heading unless the robot turns in place
+                // first, to the turn's heading (and arrives likewise).
+                let (mut sh, mut gh) = (start.heading, goal.heading);
+                for t in &plan.turns {
+                    match t.at {
+                        c2path::End::Start => sh = t.to,
+                        c2path::End::Goal => gh = t.from,
+                    }
+                }
+                assert_c2(&plan.spline, &plan.anchors, sh, gh);
                 prop_assert_eq!(plan.spline.start(), start.position);
                 prop_assert_eq!(plan.spline.end(), goal.position);
                 prop_assert!(plan.length.is_finite());

@@ -52,6 +52,7 @@ pub use curve::{
     ArcLengthTable, ArcLengthWalker, CubicBezier, CurvatureMax, CurveMetrics, DEFAULT_ACCURACY,
     DUPLICATE_TOLERANCE, MAX_ANCHORS, MAX_COORDINATE, MAX_SAMPLE_TURN, MAX_SAMPLES, MIN_ACCURACY,
     Sample, Spline, SplineCurvatureMax, curve_metrics, heading_vector, sample, segment_length,
+    turning_rate,
 };
 pub use error::{End, Error, Result};
 pub use geodesic::{

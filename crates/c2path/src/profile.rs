@@ -375,12 +375,22 @@ pub fn speed_profile(samples: &[Sample], options: &ProfileOptions) -> Result<Pro
 /// The highest speed at each sample (two or more, arc lengths increasing): the caps of
 /// [`ProfileOptions::speed_cap`] and of the wheels' acceleration where the curvature changes
 /// (module docs), with `dκ/ds` the central difference of the curvatures (one-sided at the
-/// ends).
+/// ends). The curvature a cap reads is the sample's, or the rate at which the heading turns
+/// between it and a neighbour if that is more: a cusp (the tangent reversing, where the
+/// curvature of the samples around may read 0) then slows the robot as a spike would.
 fn sample_caps(samples: &[Sample], options: &ProfileOptions) -> Vec<f64> {
     let n = samples.len();
     let half_track = options.wheel_separation / 2.0;
+    let rate = |i: usize, j: usize| crate::curve::turning_rate(samples[i], samples[j]);
     (0..n)
         .map(|i| {
+            let mut kappa = samples[i].curvature.abs();
+            if i > 0 {
+                kappa = kappa.max(rate(i - 1, i));
+            }
+            if i + 1 < n {
+                kappa = kappa.max(rate(i, i + 1));
+            }
             let (lo, hi) = (i.saturating_sub(1), (i + 1).min(n - 1));
             let rate =
                 (samples[hi].curvature - samples[lo].curvature) / (samples[hi].s - samples[lo].s);
@@ -389,7 +399,7 @@ fn sample_caps(samples: &[Sample], options: &ProfileOptions) -> Vec<f64> {
             } else {
                 f64::INFINITY
             };
-            options.speed_cap(samples[i].curvature).min(wheels)
+            options.speed_cap(kappa).min(wheels)
         })
         .collect()
 }

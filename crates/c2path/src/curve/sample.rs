@@ -155,6 +155,19 @@ pub fn sample(spline: &Spline, table: &ArcLengthTable, step: f64) -> Result<Vec<
     Ok(out)
 }
 
+/// The rate (1/m) at which the heading turns between two samples, `|Δψ| / Δs` with the
+/// angle difference taken the short way round (a cusp, where the tangent reverses between
+/// them, turns by π).
+pub fn turning_rate(a: Sample, b: Sample) -> f64 {
+    let d = (b.heading - a.heading).rem_euclid(std::f64::consts::TAU);
+    let d = if d > std::f64::consts::PI {
+        std::f64::consts::TAU - d
+    } else {
+        d
+    };
+    d / (b.s - a.s)
+}
+
 /// Checks samples for the measures that read them: between 2 and `max` samples (`expected`
 /// says so in words), every arc length and curvature finite, and strictly increasing arc
 /// lengths. Shared by [`curve_metrics`](crate::curve_metrics) and the speed profile.

@@ -12,7 +12,9 @@ use nalgebra::{Point2, Vector2};
 
 use super::options::PlanOptions;
 use super::taut;
-use crate::curve::{ArcLengthTable, CubicBezier, Sample, Spline, heading_vector, sample};
+use crate::curve::{
+    ArcLengthTable, CubicBezier, Sample, Spline, heading_vector, sample, turning_rate,
+};
 use crate::error::{End, Result};
 use crate::profile::{ProfileOptions, speed_profile};
 
@@ -228,6 +230,9 @@ pub(super) fn faster_to_turn(
         if ends
             .iter()
             .any(|p| p.curvature.abs() > max_curvature || p.curvature.is_nan())
+            || ends
+                .windows(2)
+                .any(|w| turning_rate(w[0], w[1]) > max_curvature)
         {
             turn[k] = true;
             continue;

@@ -1,0 +1,212 @@
+//! Issue 14: drivable ends and the curvature bound, on a room and on the bundled maze.
+//!
+//! Each end mode with headings opposite to the way out and the way in; the curve's end
+//! tangents exactly as the turns say; the travel time with the turns; the curvature bound
+//! met (checked against a dense search independent of the exact maximum) or refused with a
+//! typed error.
+
+use std::f64::consts::PI;
+
+use c2path::nalgebra::Point2;
+use c2path::{EndTurns, Error, Method, Occupancy, OccupancyGrid, Plan, PlanOptions, Planner, Pose};
+
+/// A 6 m × 3 m room at 5 cm per pixel, free.
+fn room() -> Planner {
+    Planner::new(OccupancyGrid::filled(120, 60, 0.05, Point2::origin(), Occupancy::Free).unwrap())
+}
+
+/// The signed angle from heading `a` to heading `b`, in (−π, π].
+fn turn(a: f64, b: f64) -> f64 {
+    let d = (b - a).rem_euclid(2.0 * PI);
+    if d > PI { d - 2.0 * PI } else { d }
+}
+
+fn start_tangent(p: &Plan) -> f64 {
+    p.spline.segments()[0].heading(0.0)
+}
+
+fn end_tangent(p: &Plan) -> f64 {
+    let s = p.spline.segments();
+    s[s.len() - 1].heading(1.0)
+}
+
+/// The largest |κ| found by sampling every segment at 2 000 parameter steps: a lower bound
+/// of the true maximum, independent of the exact one.
+fn dense_max_curvature(p: &Plan) -> f64 {
+    p.spline
+        .segments()
+        .iter()
+        .flat_map(|b| (0..=2000).map(move |i| b.curvature(f64::from(i) / 2000.0).abs()))
+        .fold(0.0, f64::max)
+}
+
+/// The way out goes east: a start heading west (opposite) and a goal heading east when the
+/// path arrives going west into it… here the goal is east of the start, so the way in goes
+/// east too and the goal heading west is opposite to it.
+fn opposite_query() -> (Pose, Pose) {
+    (Pose::new(1.0, 1.5, PI), Pose::new(5.0, 1.5, PI))
+}
+
+#[test]
+fn curve_ends_meet_the_headings_and_rotate_ends_turn_in_place() {
+    let planner = room();
+    let (start, goal) = opposite_query();
+    let base = PlanOptions::default();
+    // The paper's ends: no turn, the curve leaves and arrives along the headings, exactly.
+    let curve = planner
+        .plan(start, goal, &base.clone().with_end_turns(EndTurns::Curve))
+        .unwrap();
+    assert!(curve.turns.is_empty());
+    assert!(turn(start_tangent(&curve), start.heading).abs() < 1e-12);
+    assert!(turn(end_tangent(&curve), goal.heading).abs() < 1e-12);
+    // It has to loop twice for that: tight turns at both ends.
+    assert!(curve.max_abs_curvature > 2.0 / base.robot_radius());
+    // Turns in place: from the start heading to the way out (east), from the way in (east)
+    // to the goal heading; the curve in between is the straight line.
+    let rotate = planner
+        .plan(start, goal, &base.clone().with_end_turns(EndTurns::Rotate))
+        .unwrap();
+    assert_eq!(rotate.turns.len(), 2);
+    let (t0, t1) = (rotate.turns[0], rotate.turns[1]);
+    assert_eq!(t0.at, c2path::End::Start);
+    assert_eq!(t1.at, c2path::End::Goal);
+    assert_eq!(t0.from, start.heading);
+    assert_eq!(t1.to, goal.heading);
+    assert!(turn(t0.to, 0.0).abs() < 1e-12, "{t0:?}");
+    assert!(turn(t1.from, 0.0).abs() < 1e-12, "{t1:?}");
+    assert_eq!(t0.to, start_tangent(&rotate));
+    assert!(turn(t1.from, end_tangent(&rotate)).abs() < 1e-12);
+    assert!(
+        rotate.max_abs_curvature < 1e-9,
+        "a straight line: {}",
+        rotate.max_abs_curvature
+    );
+    assert!((rotate.length - 4.0).abs() < 1e-9);
+    // Each half turn takes the fastest in-place time; the travel time adds both to the
+    // driving time, and the robot starts driving after the first.
+    let o = base.profile();
+    let half = o.turn_duration(PI);
+    assert!((t0.duration - half).abs() < 1e-12 && (t1.duration - half).abs() < 1e-12);
+    assert!((rotate.profile.t[0] - half).abs() < 1e-12);
+    let drive = rotate.profile.t[rotate.profile.t.len() - 1] - half;
+    assert!((rotate.profile.travel_time - (drive + 2.0 * half)).abs() < 1e-9);
+    // Auto: the loops are tighter than 2/r, so both ends turn in place.
+    let auto = planner.plan(start, goal, &base).unwrap();
+    assert_eq!(auto.turns, rotate.turns);
+    assert_eq!(auto.length, rotate.length);
+}
+
+#[test]
+fn auto_keeps_the_curve_where_the_heading_already_fits() {
+    let planner = room();
+    // Start heading east (the way out), goal heading 20° off the way in: no start turn; at
+    // the goal the curve bends gently, which is faster than stopping to turn.
+    let (start, goal) = (Pose::new(1.0, 1.5, 0.0), Pose::new(5.0, 1.5, 0.35));
+    let auto = planner.plan(start, goal, &PlanOptions::default()).unwrap();
+    assert!(auto.turns.is_empty(), "{:?}", auto.turns);
+    assert!(turn(start_tangent(&auto), start.heading).abs() < 1e-12);
+    assert!(turn(end_tangent(&auto), goal.heading).abs() < 1e-12);
+    assert!(auto.clearance.certified);
+}
+
+#[test]
+fn the_paper_methods_keep_the_papers_ends_by_default() {
+    let planner = room();
+    let (start, goal) = opposite_query();
+    for m in [Method::Raw, Method::Regression, Method::Reproduce] {
+        let o = PlanOptions::default().with_method(m);
+        assert_eq!(o.end_turns(), EndTurns::Curve);
+        let p = planner.plan(start, goal, &o).unwrap();
+        assert!(p.turns.is_empty(), "{m}");
+        assert!(turn(start_tangent(&p), start.heading).abs() < 1e-12, "{m}");
+        // and they can turn in place when asked
+        let r = planner
+            .plan(start, goal, &o.with_end_turns(EndTurns::Rotate))
+            .unwrap();
+        assert_eq!(r.turns.len(), 2, "{m}");
+    }
+}
+
+#[test]
+fn opposite_headings_on_the_maze_give_no_near_cusp() {
+    let (grid, settings) = c2path_suite::maze();
+    let planner = Planner::new(grid);
+    let r = PlanOptions::default().robot_radius();
+    for (start, goal) in settings {
+        // Both headings reversed: the start faces away from the way out, the goal heading
+        // points back the way the path arrives.
+        let start = Pose::new(start.position.x, start.position.y, start.heading + PI);
+        let goal = Pose::new(goal.position.x, goal.position.y, goal.heading + PI);
+        let paper = planner
+            .plan(
+                start,
+                goal,
+                &PlanOptions::default().with_end_turns(EndTurns::Curve),
+            )
+            .unwrap();
+        let safe = planner.plan(start, goal, &PlanOptions::default()).unwrap();
+        assert!(safe.clearance.certified);
+        assert!(!safe.turns.is_empty());
+        assert!(
+            safe.max_abs_curvature <= 4.0 / r,
+            "{} 1/m (the paper's ends: {})",
+            safe.max_abs_curvature,
+            paper.max_abs_curvature
+        );
+        // No cusp: the heading turns by at most 60° within any centimetre.
+        for w in safe.samples.windows(2) {
+            let ds = w[1].s - w[0].s;
+            if ds <= 0.01 {
+                assert!(turn(w[0].heading, w[1].heading).abs() <= PI / 3.0);
+            }
+        }
+    }
+}
+
+#[test]
+fn the_curvature_bound_is_met_or_refused() {
+    let (grid, settings) = c2path_suite::maze();
+    let planner = Planner::new(grid);
+    let r = PlanOptions::default().robot_radius();
+    for &(start, goal) in &settings {
+        let o = PlanOptions::default().with_max_curvature(2.0 / r);
+        let p = planner.plan(start, goal, &o).unwrap();
+        assert!(p.clearance.certified);
+        assert!(p.max_abs_curvature <= 2.0 / r);
+        let dense = dense_max_curvature(&p);
+        assert!(
+            dense <= p.max_abs_curvature * (1.0 + 1e-12),
+            "{dense} > {}",
+            p.max_abs_curvature
+        );
+        // A bound no curve through this maze can meet: turns of radius ≥ 100 m.
+        let e = planner
+            .plan(start, goal, &o.with_max_curvature(0.01))
+            .unwrap_err();
+        let Error::CurvatureBound { limit, best, at } = e else {
+            panic!("{e:?}")
+        };
+        assert_eq!(limit, 0.01);
+        assert!(best > 0.01 && at >= 0.0);
+        assert_eq!(e.kind(), "curvature-bound");
+        assert!(e.is_no_path());
+        assert!(
+            e.to_string()
+                .starts_with("no path within max curvature 0.01 1/m (best found: ")
+        );
+    }
+    // The paper's methods are only checked against the bound: the raw curve's spikes fail.
+    let (start, goal) = settings[0];
+    let raw = PlanOptions::default()
+        .with_method(Method::Raw)
+        .with_max_curvature(2.0 / r);
+    assert!(matches!(
+        planner.plan(start, goal, &raw),
+        Err(Error::CurvatureBound { .. })
+    ));
+    // A bound must be a positive number.
+    for bad in [0.0, -1.0, f64::NAN] {
+        let o = PlanOptions::default().with_max_curvature(bad);
+        assert!(o.validate().is_err(), "{bad}");
+    }
+}
