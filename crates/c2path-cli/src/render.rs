@@ -42,6 +42,8 @@ const UNKNOWN: RGBColor = RGBColor(205, 205, 205);
 const WAYPOINT: RGBColor = RGBColor(120, 120, 120);
 const VIOLATION: RGBColor = RGBColor(220, 30, 30);
 const POSE: RGBColor = RGBColor(0, 0, 0);
+/// Turns in place at the ends.
+const TURN: RGBColor = RGBColor(230, 120, 0);
 
 /// The colour of a method's curve in comparisons (colour-blind safe Okabe–Ito hues).
 pub fn method_colour(name: &str) -> RGBColor {
@@ -462,6 +464,51 @@ fn draw_map(
         chart
             .draw_series(std::iter::once(Circle::new((p.x, p.y), 5, POSE.filled())))
             .map_err(err)?;
+        // A turn in place here: an arc round the pose from the heading turned from to the
+        // heading turned to, with its angle.
+        for t in track
+            .plan
+            .turns
+            .iter()
+            .filter(|t| (t.at == c2path::End::Start) == (name == "start"))
+        {
+            let d = t.to - t.from;
+            let sweep = d.sin().atan2(d.cos());
+            let radius = 1.6 * r;
+            let arc: Vec<(f64, f64)> = (0..=24)
+                .map(|i| {
+                    let a = t.from + sweep * f64::from(i) / 24.0;
+                    (p.x + radius * a.cos(), p.y + radius * a.sin())
+                })
+                .collect();
+            let end = t.from + sweep;
+            let (ex, ey) = (p.x + radius * end.cos(), p.y + radius * end.sin());
+            // The arrowhead points along the turn.
+            let (tx, ty) = (-end.sin() * sweep.signum(), end.cos() * sweep.signum());
+            let (hb, hs) = (0.5 * r, 0.25 * r);
+            let head = vec![
+                (ex + tx * 0.3 * r, ey + ty * 0.3 * r),
+                (ex - tx * hb + ty * hs, ey - ty * hb - tx * hs),
+                (ex - tx * hb - ty * hs, ey - ty * hb + tx * hs),
+            ];
+            chart
+                .draw_series(std::iter::once(PathElement::new(arc, TURN.stroke_width(3))))
+                .map_err(err)?;
+            chart
+                .draw_series(std::iter::once(Polygon::new(head, TURN.filled())))
+                .map_err(err)?;
+            let mid = t.from + 0.5 * sweep;
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    format!("turn {:.0}°", sweep.to_degrees()),
+                    (
+                        p.x + 1.15 * radius * mid.cos(),
+                        p.y + 1.15 * radius * mid.sin(),
+                    ),
+                    font(15.0).color(&TURN),
+                )))
+                .map_err(err)?;
+        }
         // The label behind the pose, away from the arrow.
         let (lx, ly) = (p.x - c * 0.6 * len, p.y - s * 0.6 * len - 0.1 * len);
         let lx = lx.clamp(x0, x1 - 0.5);
@@ -475,6 +522,15 @@ fn draw_map(
             .map_err(err)?;
     }
     Ok(())
+}
+
+/// The arc length (m) where `plan`'s |κ| is largest (exact, at the segment's peak).
+fn peak_position(plan: &Plan) -> f64 {
+    let peak = plan.spline.max_abs_curvature_at();
+    c2path::ArcLengthTable::new(&plan.spline, c2path::DEFAULT_ACCURACY)
+        .ok()
+        .and_then(|t| t.length_at(peak.segment, peak.u))
+        .unwrap_or(0.0)
 }
 
 /// The longest path of the scene's tracks (m), at least 1 µm.
@@ -529,34 +585,49 @@ fn along_path_chart<'a, 'b>(
 fn draw_kappa(area: &Area, scene: &Scene) -> Result<(), String> {
     let smax = longest_path(scene);
     let single = scene.tracks.len() == 1;
-    // The y range: everything, unless one method's spikes are more than twice as high as
-    // every other's; then the others set the scale and the spikes are clipped (and said so).
-    let mut peaks: Vec<(f64, &str)> = scene
+    // The y range: everything, unless a spike would flatten the rest — any peak more than
+    // three times the 98th percentile of |κ| over every sample, or one method's peak more
+    // than twice every other's; then the rest set the scale and the spikes are clipped (the
+    // caption says which reach how high, and where).
+    let mut peaks: Vec<(f64, &str, f64)> = scene
         .tracks
         .iter()
         .map(|t| {
-            let k = t
-                .plan
-                .samples
-                .iter()
-                .fold(t.plan.max_abs_curvature, |m, s| m.max(s.curvature.abs()));
-            (k, t.name.as_str())
+            let at = peak_position(t.plan);
+            (t.plan.max_abs_curvature, t.name.as_str(), at)
         })
         .collect();
     peaks.sort_by(|a, b| b.0.total_cmp(&a.0));
-    let (k, clipped) = match peaks.as_slice() {
-        [(top, name), (second, _), ..] if *top > 2.0 * second && *second > 0.0 => {
-            (1.25 * second, Some((*top, *name)))
-        }
-        [(top, _), ..] => (1.08 * top, None),
-        [] => (1.0, None),
+    let mut all: Vec<f64> = scene
+        .tracks
+        .iter()
+        .flat_map(|t| t.plan.samples.iter().map(|s| s.curvature.abs()))
+        .filter(|k| k.is_finite())
+        .collect();
+    all.sort_by(f64::total_cmp);
+    let robust = all.get(all.len() * 98 / 100).copied().unwrap_or(0.0);
+    let top = peaks.first().map_or(0.0, |p| p.0);
+    let second = peaks.get(1).map_or(0.0, |p| p.0);
+    let k = if top > 3.0 * robust && robust > 0.0 {
+        1.25 * robust
+    } else if top > 2.0 * second && second > 0.0 {
+        1.25 * second
+    } else {
+        1.08 * top
     };
-    let k = k.max(0.1);
-    let caption = match clipped {
-        Some((top, name)) => {
-            format!("curvature along the path (clipped at ±{k:.1} 1/m: {name} reaches {top:.1})")
-        }
-        None => "curvature along the path".to_owned(),
+    let k = if k.is_finite() { k.max(0.1) } else { 1.0 };
+    let over: Vec<String> = peaks
+        .iter()
+        .filter(|p| p.0 > k)
+        .map(|(top, name, at)| format!("{name} reaches {top:.1} at s = {at:.2} m"))
+        .collect();
+    let caption = if over.is_empty() {
+        "curvature along the path".to_owned()
+    } else {
+        format!(
+            "curvature along the path (clipped at ±{k:.1} 1/m: {})",
+            over.join(", ")
+        )
     };
     let mut chart = along_path_chart(area, caption, smax, -k..k, "κ (1/m)")?;
     if single {
