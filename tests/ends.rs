@@ -210,3 +210,36 @@ fn the_curvature_bound_is_met_or_refused() {
         assert!(o.validate().is_err(), "{bad}");
     }
 }
+
+/// Issue 17, item 4: the paper's lattice (c = r, aligned to the map's origin) can miss a
+/// passage the robot fits through; with the default cell size the planner tries finer
+/// lattices before there is no path, and with an explicit one its error suggests a finer one.
+#[test]
+fn a_coarse_lattice_retries_finer_cells() {
+    let (grid, settings) = c2path_suite::maze();
+    let planner = Planner::new(grid);
+    let (start, goal) = settings[0];
+    // r = 0.35 m: c = r finds no path through the 0.9 m corridors, finer cells do.
+    let o = PlanOptions::default()
+        .with_robot_radius(0.35)
+        .with_method(Method::Reproduce);
+    let p = planner.plan(start, goal, &o).unwrap();
+    assert!(p.search.cell_size < 0.35, "{}", p.search.cell_size);
+    let e = planner
+        .plan(start, goal, &o.clone().with_cell_size(0.35))
+        .unwrap_err();
+    let Error::NoPath { finer, .. } = e else {
+        panic!("{e:?}")
+    };
+    assert_eq!(finer, Some(0.175));
+    assert!(
+        e.to_string()
+            .ends_with("; a finer cell size (e.g. 0.175) may find one"),
+        "{e}"
+    );
+    // The safe method searches one cell per pixel anyway.
+    let safe = planner
+        .plan(start, goal, &PlanOptions::default().with_robot_radius(0.35))
+        .unwrap();
+    assert!(safe.clearance.certified);
+}

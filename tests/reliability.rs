@@ -770,7 +770,7 @@ fn goal_in_another_component_fails_fast() {
     let e = plan_err(&p, Pose::new(1.0, 1.0, 0.0), Pose::new(25.0, 25.0, 0.0), &o);
     match e {
         // Search cells of 0.025 m: 1024² windows, half of them reachable.
-        Error::NoPath { expanded } => assert!(expanded <= 1024 * 512, "{expanded}"),
+        Error::NoPath { expanded, .. } => assert!(expanded <= 1024 * 512, "{expanded}"),
         other => panic!("{other:?}"),
     }
     // Generous: CI machines are shared; the release timings are in docs/reliability.md.
@@ -805,7 +805,7 @@ fn worst_case_4096_squared_other_component() {
                 Pose::new(200.0, 200.0, 0.0),
                 &o,
             );
-            let Error::NoPath { expanded } = e else {
+            let Error::NoPath { expanded, .. } = e else {
                 panic!("{e:?}")
             };
             assert!(expanded <= windows / 2, "{expanded}");

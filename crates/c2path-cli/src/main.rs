@@ -404,7 +404,7 @@ fn run_bench(args: &BenchArgs) -> Result<(), Failure> {
             .is_some_and(|l| (l - s.optimal_length).abs() <= 1e-4 * s.optimal_length.max(1.0));
         let expanded = match &result {
             Some(Ok(p)) => p.expanded,
-            Some(Err(Error::NoPath { expanded })) => *expanded,
+            Some(Err(Error::NoPath { expanded, .. })) => *expanded,
             _ => 0,
         };
         solved += usize::from(length.is_some());

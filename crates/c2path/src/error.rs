@@ -82,10 +82,13 @@ pub enum Error {
         radius: f64,
     },
     /// The goal cannot be reached from the start.
-    #[error("no path: the goal is not reachable from the start ({expanded} positions searched)")]
+    #[error("no path: the goal is not reachable from the start ({expanded} positions searched){}", finer_hint(.finer))]
     NoPath {
         /// How many search nodes were expanded before the search ran dry.
         expanded: usize,
+        /// A finer search cell size (m) that may find a path, where the cell size was set
+        /// explicitly (with the default one, the planner tries the finer ones itself).
+        finer: Option<f64>,
     },
     /// Start and goal are at the same position; there is nothing to plan.
     #[error("start and goal are at the same position")]
@@ -193,6 +196,13 @@ impl Error {
     }
 }
 
+/// The suggestion of [`Error::NoPath`].
+fn finer_hint(finer: &Option<f64>) -> String {
+    finer.map_or_else(String::new, |c| {
+        format!("; a finer cell size (e.g. {}) may find one", num(&c))
+    })
+}
+
 /// `Result` with this crate's [`Error`](enum@Error).
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
@@ -283,7 +293,10 @@ mod tests {
                 distance: 0.0,
                 radius: 1.0,
             },
-            Error::NoPath { expanded: 0 },
+            Error::NoPath {
+                expanded: 0,
+                finer: None,
+            },
             Error::StartEqualsGoal,
             Error::MapTooLarge { cells: 0, limit: 0 },
             Error::EmptyMap { reason: "" },

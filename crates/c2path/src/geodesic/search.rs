@@ -411,6 +411,7 @@ impl Graph<'_> {
         let Some(mut id) = best else {
             return Err(Error::NoPath {
                 expanded: counters.expanded,
+                finer: None,
             });
         };
         // walk back: each state knows where the path left its parent's arc

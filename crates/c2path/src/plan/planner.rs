@@ -15,7 +15,7 @@ use crate::error::{End, Error, Result};
 use crate::map::OccupancyGrid;
 use crate::profile::speed_profile;
 use crate::resample::{Method, regression_search, reproduce};
-use crate::search::SearchLattice;
+use crate::search::{LatticePath, SearchLattice};
 
 /// A map prepared for planning: the grid and its obstacle structure, built once and reused
 /// across queries, and the search lattices of the latest queries' settings.
@@ -234,9 +234,7 @@ impl Planner {
     ) -> Result<Smoothed> {
         self.check_query(start, goal, options)?;
         let r = options.robot_radius();
-        let (key, lattice) = self.lattice(r, options.cell_size(), 0.0)?;
-        self.keep(key, &lattice);
-        let path = lattice.find_path_with(start.position, goal.position, options.search())?;
+        let (lattice, path) = self.paper_path(start, goal, options)?;
         let waypoints = path.waypoints(start.position, goal.position, lattice.cell_size());
         let (spline, ends) = ends::build(
             &waypoints,
@@ -256,6 +254,45 @@ impl Planner {
             clearance,
             turns: ends.turns,
         })
+    }
+
+    /// The paper's lattice path: A\* on the lattice of cell size c (the robot radius unless
+    /// set). A lattice aligned to the map's origin can miss a passage the robot fits
+    /// through; with the default cell size, finer lattices are tried in turn (c/2, c/4, …,
+    /// down to the map's resolution) before there is no path, and the plan's
+    /// `search.cell_size` says which one found it. With a cell size set, only that one is
+    /// searched, and its no-path error suggests a finer one.
+    pub(super) fn paper_path(
+        &self,
+        start: Pose,
+        goal: Pose,
+        options: &PlanOptions,
+    ) -> Result<(Arc<SearchLattice>, LatticePath)> {
+        let r = options.robot_radius();
+        let finest = self.grid.resolution();
+        let mut cell = options.cell_size();
+        loop {
+            let (key, lattice) = self.lattice(r, cell, 0.0)?;
+            match lattice.find_path_with(start.position, goal.position, options.search()) {
+                Ok(path) => {
+                    self.keep(key, &lattice);
+                    return Ok((lattice, path));
+                }
+                Err(Error::NoPath { expanded, .. }) if cell > finest => {
+                    if options.cell_size_set().is_some() {
+                        let finer = Some((cell / 2.0).max(finest));
+                        return Err(Error::NoPath { expanded, finer });
+                    }
+                    cell = (cell / 2.0).max(finest);
+                }
+                Err(Error::Blocked { .. })
+                    if cell > finest && options.cell_size_set().is_none() =>
+                {
+                    cell = (cell / 2.0).max(finest);
+                }
+                Err(e) => return Err(e),
+            }
+        }
     }
 
     /// The curve of one of the paper's methods through `waypoints`, leaving and reaching

@@ -409,13 +409,11 @@ fn search_with_margin(
 ) -> Result<(Arc<SearchLattice>, LatticePath, f64)> {
     let (a, b) = (start.position, goal.position);
     let r = options.robot_radius();
-    let c = options.cell_size();
-    let (plain_key, plain) = planner.lattice(r, c, 0.0)?;
-    planner.keep(plain_key, &plain);
     // The paper's lattice first: safe plans exactly where it has a path (the inflated
-    // lattices of cell size c are subsets of it), and an unreachable goal costs one
-    // search, not five.
-    let plain_path = plain.find_path_with(a, b, options.search())?;
+    // lattices of its cell size are subsets of it), and an unreachable goal costs one
+    // search per cell size, not five.
+    let (plain, plain_path) = planner.paper_path(start, goal, options)?;
+    let c = plain.cell_size();
     let delta = options.safety_margin();
     if delta > 0.0 {
         for (margin, cell) in [
@@ -471,7 +469,10 @@ fn taut_search(
             Err(e) => last = Some(e),
         }
     }
-    Err(last.unwrap_or(Error::NoPath { expanded: 0 }))
+    Err(last.unwrap_or(Error::NoPath {
+        expanded: 0,
+        finer: None,
+    }))
 }
 
 /// The anchor spacing along a taut path: `h/2` (2r by default). A C² curve through evenly

@@ -326,7 +326,10 @@ impl<'a> Searcher<'a> {
                 from.relax(state, heap, ties, n - stride - 1, (x - 1, y - 1), 7);
             }
         }
-        Err(Error::NoPath { expanded })
+        Err(Error::NoPath {
+            expanded,
+            finer: None,
+        })
     }
 
     /// Checks the ends, starts a new generation and opens `start` (the caller puts it on its

@@ -95,7 +95,10 @@ impl Searcher<'_> {
                 }
             }
         }
-        Err(Error::NoPath { expanded })
+        Err(Error::NoPath {
+            expanded,
+            finer: None,
+        })
     }
 }
 
