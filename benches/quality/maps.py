@@ -200,10 +200,10 @@ def load_maps(scratch: Path, seed: int) -> list[Map]:
                 image_blocked(maze), 0.05)]
     for name, (path, scale, crop, kind) in GRID_MAPS.items():
         blocked = movingai_blocked(ROOT / "tests/data" / path)
-        note = f"{scale} m/cell"
+        note = ""
         if crop:
             blocked = blocked[-crop:, :crop]  # row 0 is the bottom: the file's first rows
-            note += f", top-left {crop} × {crop} cells"
+            note = f"top-left {crop} × {crop} cells"
         maps.append(pgm_map(name, f"MovingAI {kind}", blocked, scale, scratch, note=note))
     maps.append(ros_map("turtlebot3_world", ROOT / "assets/ros/turtlebot3_world.yaml",
                         "TurtleBot3 world (ROS map_server)"))

@@ -22,6 +22,7 @@ import numpy as np
 CUSP_ANGLE = math.radians(60.0)
 CUSP_WINDOW = 0.01  # m
 TOLERANCE = 1e-9  # m, of the exact collision check
+RATIO_MAX = 1.12  # issue 13's target for safe's largest length/geodesic
 
 
 def wrap(a: np.ndarray) -> np.ndarray:
@@ -93,6 +94,7 @@ def c2path_metrics(doc: dict, r: float, obstacles) -> dict:
         "certified": bool(clearance["certified"]),
         "reported_collision_free": bool(clearance["collision_free"]),
         "sample_distance": sample_distance,
+        "margin": (doc.get("safe") or {}).get("margin"),
         "turns": len(turns),
         "turn_angle": float(sum(abs(wrap(np.array(t["to"] - t["from"]))) for t in turns)),
         "travel_time": doc["profile"]["travel_time"],

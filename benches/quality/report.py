@@ -48,8 +48,8 @@ def f(x, digits=3) -> str:
     return f"{x:.{digits}f}"
 
 
-def mm(x) -> str:
-    return f(x * 1e3 if x is not None else None, 1)
+def mm(x, digits=1) -> str:
+    return f(x * 1e3 if x is not None else None, digits)
 
 
 def table(header: list[str], rows: list[list[str]]) -> str:
@@ -72,7 +72,7 @@ def quality_table(run: Run) -> str:
             method, count(s["found"], s["queries"]), count(s["collision_free"], s["found"]),
             count(s["certified"], s["found"]) if s["certified"] is not None else "—",
             f(s["ratio_median"]), f(s["ratio_max"]), f(s["aol_median"]), f(s["aol_max"]),
-            f"{s['cusps']} ({s['cusp_plans']})", mm(s["gap_median"]), mm(s["gap_min"]),
+            f"{s['cusps']} ({s['cusp_plans']})", mm(s["gap_median"]), mm(s["gap_min"], 3),
             f(s["time_median"], 1), f(s["time_max"], 1),
         ])
     return table(["method", "found", "collision-free (exact)", "certified",
@@ -118,11 +118,12 @@ def per_map_table(run: Run) -> str:
         cells = [m.name, str(sum(r["map"] == m.name for r in run.results))]
         for method in ("c2path safe", "ompl rope+bspline"):
             s = run.summary(method, m.name)
-            cells += [f(s["ratio_median"]), f(s["ratio_max"]),
-                      count(s["collision_free"], s["queries"])]
+            cells += [str(s["found"]), f(s["ratio_median"]), f(s["ratio_max"]),
+                      count(s["collision_free"], s["found"])]
         rows.append(cells)
-    return table(["map", "queries", "safe: length/geodesic median", "max", "collision-free",
-                  "OMPL rope: length/geodesic median", "max", "collision-free"], rows)
+    return table(["map", "queries", "safe: found", "length/geodesic median", "max",
+                  "collision-free", "OMPL rope: found", "length/geodesic median", "max",
+                  "collision-free"], rows)
 
 
 def targets(run: Run) -> str:
@@ -134,7 +135,8 @@ def targets(run: Run) -> str:
           f"{s['collision_free']}/{n}"),
          s["certified"] == n and s["collision_free"] == n),
         ("length/geodesic median ≤ 1.05", f(s["ratio_median"]), s["ratio_median"] <= 1.05),
-        ("length/geodesic max ≤ 1.12", f(s["ratio_max"]), s["ratio_max"] <= 1.12),
+        (f"length/geodesic max ≤ {metrics.RATIO_MAX}", f(s["ratio_max"]),
+         s["ratio_max"] <= metrics.RATIO_MAX),
         ("AOL median ≤ 0.8 rad/m", f(s["aol_median"]), s["aol_median"] <= 0.8),
         ("no plan with max \\|κ\\| above 4/r",
          f"{s['kr_over_4']} above (max {f(s['kr_max'], 2)}/r)", s["kr_over_4"] == 0),
@@ -178,8 +180,20 @@ def findings(run: Run) -> list[str]:
             notes.append(f"{r['key']}: c2path safe is not certified (min distance − r = "
                          f"{mm(safe['min_distance'] - r['radius'])} mm, reported "
                          f"collision-free: {safe['reported_collision_free']})")
-        if r["methods"].get("c2path raw") is None:
-            notes.append(f"{r['key']}: c2path raw found no lattice path: OMPL had no input")
+        if safe and safe["ratio"] > metrics.RATIO_MAX:
+            notes.append(f"{r['key']}: c2path safe length/geodesic {safe['ratio']:.3f}: "
+                         + detour(r, safe))
+        if safe and safe["max_kappa"] * r["radius"] > 4.0:
+            notes.append(f"{r['key']}: c2path safe max |κ| = "
+                         f"{safe['max_kappa'] * r['radius']:.2f}/r, in a tight spot: "
+                         f"clearance − r = {mm(safe['min_distance'] - r['radius'])} mm, margin "
+                         f"δ = {mm(safe['margin'] or 0.0)} mm")
+    no_input = [r for r in run.results if r["methods"].get("c2path raw") is None]
+    if no_input:
+        by_safe = sum(r["methods"].get("c2path safe") is not None for r in no_input)
+        notes.append(f"c2path raw (the paper's lattice A*, cells of side r) found no path on "
+                     f"{len(no_input)} queries ({', '.join(r['key'] for r in no_input)}), so "
+                     f"OMPL had no input there; safe (its own front end) found one on {by_safe}")
     above = [m["reported_min_distance"] - m["sample_distance"] for r in run.results
              for name, m in r["methods"].items() if m and name.startswith("c2path")]
     notes.append("c2path's reported `clearance.min_distance` against the exact distance of its "
@@ -201,6 +215,25 @@ def findings(run: Run) -> list[str]:
                          f"exact check, deepest {worst * 1e6:.0f} µm inside (the discrete "
                          f"motion check every {peers.CHECK_STEP * 1e3:g} mm passes them)")
     return notes
+
+
+def detour(r: dict, safe: dict) -> str:
+    """Why a safe plan is much longer than the geodesic: the margin, or the route."""
+    margin = safe["margin"] or 0.0
+    if not margin:
+        return ("safe kept no margin here, so its route is not the shortest one (the front end "
+                "chose another way round the obstacles)")
+    with_margin = r.get("geodesic_with_margin")
+    if with_margin is None:
+        return (f"no path exists for a disk of r + δ (δ = {mm(margin)} mm): the geodesic "
+                "squeezes through a gap that safe's margin closes, by design")
+    ratio = safe["length"] / with_margin
+    if ratio <= metrics.RATIO_MAX:
+        return (f"the geodesic of r + δ (δ = {mm(margin)} mm) is {with_margin:.2f} m "
+                f"(length / it = {ratio:.3f}): the geodesic uses a gap narrower than "
+                "2(r + δ), which safe avoids by design")
+    return (f"length / geodesic of r + δ = {ratio:.3f} (δ = {mm(margin)} mm): the front end "
+            "chose another way round the obstacles than the shortest one with margin")
 
 
 # -- the document -----------------------------------------------------------------------------

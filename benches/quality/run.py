@@ -19,6 +19,7 @@ import json
 import os
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
@@ -93,6 +94,11 @@ def run_query(q, ompl, max_curvature: bool, log) -> dict:
         if m is not None:
             m["radius"] = r
             m["ratio"] = m["length"] / geo
+    safe = out["methods"].get("c2path safe")
+    if safe and safe["ratio"] > metrics.RATIO_MAX and safe["margin"]:
+        # Is the detour the margin's? The geodesic of the disk grown by safe's margin says.
+        code, doc, _ = peers.geodesic(replace(q, radius=r + safe["margin"]))
+        out["geodesic_with_margin"] = doc["length"] if code == 0 else None
     if max_curvature:
         out["max_curvature"] = {}
         for k in (1, 2):
