@@ -23,6 +23,7 @@ CUSP_ANGLE = math.radians(60.0)
 CUSP_WINDOW = 0.01  # m
 TOLERANCE = 1e-9  # m, of the exact collision check
 RATIO_MAX = 1.12  # issue 13's target for safe's largest length/geodesic
+DEFAULT_MARGIN = 0.25  # × r: the safe method's default safety margin δ (PlanOptions)
 
 
 def wrap(a: np.ndarray) -> np.ndarray:

@@ -95,9 +95,9 @@ def run_query(q, ompl, max_curvature: bool, log) -> dict:
             m["radius"] = r
             m["ratio"] = m["length"] / geo
     safe = out["methods"].get("c2path safe")
-    if safe and safe["ratio"] > metrics.RATIO_MAX and safe["margin"]:
-        # Is the detour the margin's? The geodesic of the disk grown by safe's margin says.
-        code, doc, _ = peers.geodesic(replace(q, radius=r + safe["margin"]))
+    if safe and safe["ratio"] > metrics.RATIO_MAX:
+        # Is the detour the margin's? The geodesic of the disk grown by the default margin says.
+        code, doc, _ = peers.geodesic(replace(q, radius=r * (1 + metrics.DEFAULT_MARGIN)))
         out["geodesic_with_margin"] = doc["length"] if code == 0 else None
     if max_curvature:
         out["max_curvature"] = {}
