@@ -282,7 +282,8 @@ def versions() -> str:
 def document(run: Run) -> str:
     today = datetime.date.today().isoformat()
     commit = shell("git", "rev-parse", "--short", "HEAD")
-    dirty = " (with uncommitted changes)" if shell("git", "status", "--porcelain") else ""
+    changed = shell("git", "status", "--porcelain", "--", ".", ":!docs/quality.md")
+    dirty = " (with uncommitted changes)" if changed else ""
     n = len(run.results)
     lo, hi = ROBOT_RADII
     return f"""# Path quality against peers (issues 13 and 14)
