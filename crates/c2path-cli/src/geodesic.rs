@@ -5,10 +5,10 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use c2path::nalgebra::Point2;
-use c2path::{GeodesicOptions, Planner};
+use c2path::{GeodesicOptions, PlanOptions, Planner};
 use serde_json::json;
 
-use crate::{Failure, fail, load_map, parse_xy, write_outputs};
+use crate::{DEFAULT_RESOLUTION, Failure, fail, load_map, parse_xy, write_outputs};
 
 /// Arguments of `c2path geodesic`.
 #[derive(clap::Args, Debug)]
@@ -22,10 +22,10 @@ pub struct GeodesicArgs {
     #[arg(long, value_parser = parse_xy, allow_hyphen_values = true)]
     goal: Point2<f64>,
     /// Robot radius r (m).
-    #[arg(long, default_value_t = 0.2, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = PlanOptions::default().robot_radius(), allow_hyphen_values = true)]
     robot_radius: f64,
     /// Metres per pixel of an image map.
-    #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = DEFAULT_RESOLUTION, allow_hyphen_values = true)]
     resolution: f64,
     /// World position X,Y of the image's bottom-left corner (m).
     #[arg(long, value_parser = parse_xy, allow_hyphen_values = true)]

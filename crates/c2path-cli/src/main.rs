@@ -142,7 +142,7 @@ impl From<Error> for Failure {
 
 /// Metres per pixel of an image map when `--resolution` is not given: 5 cm, the usual
 /// resolution of ROS map_server maps (and of the bundled maze).
-const DEFAULT_RESOLUTION: f64 = 0.05;
+pub(crate) const DEFAULT_RESOLUTION: f64 = 0.05;
 
 fn fail(message: impl Into<String>) -> Failure {
     Failure {
