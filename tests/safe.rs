@@ -206,7 +206,7 @@ fn maze() {
         &run("maze", g, queries(), 1),
         Documented {
             lattice_paths: 60,
-            plain_only: 0,
+            plain_only: 1,
             no_slack: 0,
             certified: 60,
             collide: [48, 42, 46],
@@ -222,7 +222,7 @@ fn turtlebot3_world() {
         &run("turtlebot3_world", g, queries(), 2),
         Documented {
             lattice_paths: 60,
-            plain_only: 0,
+            plain_only: 1,
             no_slack: 0,
             certified: 60,
             collide: [6, 31, 10],
@@ -254,7 +254,7 @@ fn arena() {
         3,
         Documented {
             lattice_paths: 60,
-            plain_only: 0,
+            plain_only: 6,
             no_slack: 0,
             certified: 60,
             collide: [32, 22, 25],
@@ -288,11 +288,11 @@ fn maze512() {
         5,
         Documented {
             lattice_paths: 47,
-            plain_only: 0,
+            plain_only: 47,
             no_slack: 0,
             certified: 47,
             collide: [47, 46, 47],
-            median_ratio: 0.222,
+            median_ratio: 0.201,
         },
     );
 }
@@ -312,4 +312,70 @@ fn room64() {
             median_ratio: 0.074,
         },
     );
+}
+
+/// Issue 13: a diagonal gap 0.495 m wide between two walls' corners, wider than the robot
+/// (2r = 0.4 m) but narrower than its square window across the diagonal (2√2 r = 0.566 m),
+/// so no window lattice passes it and the way round the right wall's end is ~3× longer. The
+/// safe method takes the gap (the geodesic of r + δ/4), certified, within 3 % of the
+/// geodesic lower bound.
+#[test]
+fn diagonal_gap_the_window_cannot_pass() {
+    use c2path::{GeodesicOptions, Occupancy, geodesic};
+    // 6 m × 5 m at 5 cm: the left wall from x = 0 to 2 m (y 2.0–2.2 m), the right wall from
+    // x = 2.35 to 5 m (y 2.55–2.75 m); their corners (2.0, 2.2) and (2.35, 2.55) are
+    // 0.35·√2 = 0.495 m apart, and the map is open right of x = 5 m.
+    let mut grid =
+        OccupancyGrid::filled(120, 100, 0.05, Point2::origin(), Occupancy::Free).unwrap();
+    for ix in 0..40 {
+        for iy in 40..44 {
+            grid.set(ix, iy, Occupancy::Occupied);
+        }
+    }
+    for ix in 47..100 {
+        for iy in 51..55 {
+            grid.set(ix, iy, Occupancy::Occupied);
+        }
+    }
+    let planner = Planner::new(grid);
+    let (start, goal) = (
+        Pose::new(1.0, 1.0, 0.0),
+        Pose::new(1.0, 4.0, std::f64::consts::PI),
+    );
+    let opts = PlanOptions::default();
+    let plan = planner.plan(start, goal, &opts).unwrap();
+    let bound = geodesic(
+        &planner,
+        start.position,
+        goal.position,
+        opts.robot_radius(),
+        &GeodesicOptions::default(),
+    )
+    .unwrap();
+    let safe = plan.safe.unwrap();
+    assert!(safe.through_gap, "{safe:?}");
+    assert!(plan.clearance.certified);
+    // the geodesic of r + δ/4 through the gap, and the lattice's detour round x = 5 m
+    let delta = opts.safety_margin();
+    assert!((safe.margin - delta / 4.0).abs() < 1e-12, "{}", safe.margin);
+    assert!(
+        plan.length >= bound.length,
+        "{} < {}",
+        plan.length,
+        bound.length
+    );
+    assert!(
+        plan.length <= 1.03 * bound.length,
+        "{} vs {}",
+        plan.length,
+        bound.length
+    );
+    let lattice = planner
+        .plan(
+            start,
+            goal,
+            &opts.clone().with_front_end(c2path::FrontEnd::Lattice),
+        )
+        .unwrap();
+    assert!(lattice.length > 2.0 * bound.length, "{}", lattice.length);
 }

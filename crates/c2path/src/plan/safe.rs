@@ -40,6 +40,7 @@ use crate::clearance::{ClearanceOptions, ClearanceReport, Obstacles};
 use crate::curve::{ArcLengthTable, DUPLICATE_TOLERANCE, MAX_ANCHORS, Spline};
 use crate::error::Error;
 use crate::error::{Result, positive};
+use crate::geodesic::{GeodesicOptions, geodesic};
 use crate::resample::anchor_gaps;
 use crate::search::{LatticePath, MAX_LATTICE_CELLS, SearchAlgorithm, SearchLattice};
 
@@ -100,6 +101,10 @@ pub struct SafeReport {
     /// Waypoints moved away from walls (only when no inflated lattice connected the poses:
     /// see [`push_from_walls`]).
     pub pushed: usize,
+    /// True if the curve follows the geodesic of a disk of radius r + `margin` through a gap
+    /// that the robot's square window cannot pass (a diagonal gap between 2r and 2√2 r wide),
+    /// because that route is more than 3 % shorter than the lattice's.
+    pub through_gap: bool,
 }
 
 /// Moves interior waypoints away from the nearest obstacle until they clear it by
@@ -218,9 +223,14 @@ pub fn safe_smooth(
     let r = options.robot_radius();
     let front_end = options.front_end();
     let delta = options.safety_margin();
-    let (lattice, path, margin) = match front_end {
+    // `shortest`: the lowest lattice cost over the margins searched.
+    let (lattice, path, margin, shortest) = match front_end {
         FrontEnd::Taut => taut_search(planner, start, goal, options, &[delta, delta / 4.0, 0.0])?,
-        FrontEnd::Lattice => search_with_margin(planner, start, goal, options)?,
+        FrontEnd::Lattice => {
+            let (lattice, path, margin) = search_with_margin(planner, start, goal, options)?;
+            let cost = path.cost;
+            (lattice, path, margin, cost)
+        }
     };
     let algorithm = match front_end {
         FrontEnd::Taut => SearchAlgorithm::Jps,
@@ -234,7 +244,7 @@ pub fn safe_smooth(
         FrontEnd::Taut => margin < delta,
         FrontEnd::Lattice => margin == 0.0,
     };
-    let pushed = if push {
+    let mut pushed = if push {
         push_from_walls(&mut waypoints, planner.obstacles(), r, delta)
     } else {
         0
@@ -256,6 +266,28 @@ pub fn safe_smooth(
     };
     let known = if pushed > 0 { 0.0 } else { r + margin };
     let mut best = smooth(1.0, known, &waypoints)?;
+    // Through a gap the window lattice cannot pass, if that is shorter (and certified).
+    let (mut margin, mut through_gap) = (margin, false);
+    if front_end == FrontEnd::Taut {
+        let length = best.length(options)?;
+        if let Some((route, rho)) = through_gaps(
+            planner,
+            start,
+            goal,
+            options,
+            lattice.cell_size(),
+            length,
+            shortest,
+        ) {
+            let slack = rho - r;
+            if let Ok(candidate) = smooth(1.0, rho - slack / 8.0, &route)
+                && candidate.clearance.certified
+                && candidate.length(options)? < (1.0 - MAX_DETOUR) * length
+            {
+                (best, margin, pushed, through_gap) = (candidate, slack, 0, true);
+            }
+        }
+    }
     // A curvature bound: wider turns (the lattice searched, and its path pulled taut, with
     // 2δ, 4δ, 8δ, where the map allows) until the bound is proven, or none meets it; the
     // curve with the lowest peak is kept for the error. (Sparser anchors were tried too: they
@@ -265,7 +297,7 @@ pub fn safe_smooth(
             if best.within(limit) {
                 break;
             }
-            let Ok((wide, path, _)) = taut_search(planner, start, goal, options, &[widen * delta])
+            let Ok((wide, path, ..)) = taut_search(planner, start, goal, options, &[widen * delta])
             else {
                 break;
             };
@@ -288,6 +320,7 @@ pub fn safe_smooth(
     report.front_end = front_end;
     report.margin = margin;
     report.pushed = pushed;
+    report.through_gap = through_gap;
     Ok(SafeOutcome {
         search: SearchStats::of(algorithm, &lattice, &path),
         waypoints,
@@ -328,6 +361,11 @@ impl Smoothed {
     /// The curve's exact largest |κ| and where.
     fn peak(&self) -> crate::curve::SplineCurvatureMax {
         self.spline.max_abs_curvature_at()
+    }
+
+    /// The curve's length (m), to the options' accuracy (eq. 15–16).
+    fn length(&self, options: &PlanOptions) -> Result<f64> {
+        Ok(ArcLengthTable::new(&self.spline, options.accuracy())?.total_length())
     }
 
     /// True if the curve is certified and its |κ| is at most `limit` everywhere.
@@ -444,7 +482,7 @@ fn taut_search(
     goal: Pose,
     options: &PlanOptions,
     margins: &[f64],
-) -> Result<(Arc<SearchLattice>, LatticePath, f64)> {
+) -> Result<(Arc<SearchLattice>, LatticePath, f64, f64)> {
     let (a, b) = (start.position, goal.position);
     let r = options.robot_radius();
     let grid = planner.grid();
@@ -456,6 +494,7 @@ fn taut_search(
         .cell_size_set()
         .unwrap_or(grid.resolution() * per_cell);
     let mut last = None;
+    let mut found: Vec<(Arc<SearchLattice>, LatticePath, f64)> = Vec::new();
     for (k, &margin) in margins.iter().enumerate() {
         if k > 0 && margin == margins[k - 1] {
             continue;
@@ -464,16 +503,109 @@ fn taut_search(
         match lattice.find_path_with(a, b, SearchAlgorithm::Jps) {
             Ok(path) => {
                 planner.keep(key, &lattice);
-                return Ok((lattice, path, margin));
+                found.push((lattice, path, margin));
             }
             Err(e) => last = Some(e),
         }
     }
-    Err(last.unwrap_or(Error::NoPath {
-        expanded: 0,
-        finer: None,
-    }))
+    // The widest margin whose route is not a detour: a margin keeps the robot off the walls,
+    // but where it closes a passage (or the lattice's rounding does) the route around may
+    // be far longer than the geodesic. Lattice costs within MAX_DETOUR are the same route,
+    // beyond LATTICE_DETOUR another; in between, the routes pulled taut at r decide.
+    let shortest = found.iter().map(|f| f.1.cost).fold(f64::INFINITY, f64::min);
+    let Some(k) = found.iter().position(|f| f.1.cost == shortest) else {
+        return Err(last.unwrap_or(Error::NoPath {
+            expanded: 0,
+            finer: None,
+        }));
+    };
+    let taut_length = |f: &(Arc<SearchLattice>, LatticePath, f64)| {
+        let w = f.1.waypoints(a, b, f.0.cell_size());
+        polyline_length(&taut::pull(&w, planner.obstacles(), r, r + f.2))
+    };
+    let mut least = None;
+    let i = (0..found.len())
+        .find(|&i| {
+            let cost = found[i].1.cost;
+            i == k
+                || cost <= (1.0 + MAX_DETOUR) * shortest
+                || (cost < shortest / (1.0 - LATTICE_DETOUR)
+                    && taut_length(&found[i])
+                        <= (1.0 + MAX_DETOUR)
+                            * *least.get_or_insert_with(|| taut_length(&found[k])))
+        })
+        .unwrap_or(k);
+    let (lattice, path, margin) = found.swap_remove(i);
+    Ok((lattice, path, margin, shortest))
 }
+
+/// A shorter route through gaps the window lattice cannot pass, if there is one: the
+/// robot's square window (side 2r) is wider than its disk across a diagonal gap, so a gap
+/// between 2r and 2√2 r wide is lost to it. The lattice of the square inscribed in the disk
+/// (side r√2) passes every gap the disk does. Only if its lattice route is more than
+/// [`LATTICE_DETOUR`] shorter than `shortest` (the window lattice's), and then its path pulled
+/// taut at r more than [`MAX_DETOUR`] shorter than `length` (the curve found so far), is
+/// the geodesic of a disk slightly larger than the robot computed, ρ = r + δ/4 (then r + δ/16, and never more than the ends' clearance): the
+/// shortest path with slack ρ − r for the curve to round its corners in. Returns its
+/// polyline (arcs as chords within (ρ − r)/8) and ρ; `None` if no gap route is shorter, or
+/// its geodesic exceeds [`GAP_WORK`].
+fn through_gaps(
+    planner: &Planner,
+    start: Pose,
+    goal: Pose,
+    options: &PlanOptions,
+    cell: f64,
+    length: f64,
+    shortest: f64,
+) -> Option<(Vec<Point2<f64>>, f64)> {
+    let r = options.robot_radius();
+    let (a, b) = (start.position, goal.position);
+    let (key, lattice) = planner
+        .lattice(r / std::f64::consts::SQRT_2, cell, 0.0)
+        .ok()?;
+    let inscribed = lattice.find_path_with(a, b, SearchAlgorithm::Jps).ok()?;
+    planner.keep(key, &lattice);
+    // Around each corner the smaller square cuts closer: a few per cent shorter on a maze
+    // (3.5–4.5 % on the bundled one's settings), not the tens of per cent of a gap.
+    if inscribed.cost >= (1.0 - LATTICE_DETOUR) * shortest {
+        return None;
+    }
+    let obstacles = planner.obstacles();
+    let w = inscribed.waypoints(a, b, lattice.cell_size());
+    let shorter = |l: f64| l < (1.0 - MAX_DETOUR) * length;
+    if !shorter(polyline_length(&taut::pull(&w, obstacles, r, 0.0))) {
+        return None;
+    }
+    let ends = obstacles.distance(a).min(obstacles.distance(b));
+    let delta = options.safety_margin();
+    let budget = GeodesicOptions::default().with_max_work(GAP_WORK);
+    [delta / 4.0, delta / 16.0].into_iter().find_map(|slack| {
+        let rho = (r + slack).min(ends);
+        let g = geodesic(planner, a, b, rho, &budget).ok()?;
+        (shorter(g.length) && rho - r > delta / 64.0).then(|| (g.polyline((rho - r) / 8.0), rho))
+    })
+}
+
+/// The length of a polyline (m).
+fn polyline_length(w: &[Point2<f64>]) -> f64 {
+    w.windows(2).map(|s| (s[1] - s[0]).norm()).sum()
+}
+
+/// The work budget of [`through_gaps`]' geodesic (see [`GeodesicOptions::with_max_work`]):
+/// 2·10⁷ units, about 0.2 s; the project's maps need at most 5·10⁷ for a path across maze512,
+/// most at most 10⁶.
+const GAP_WORK: usize = 20_000_000;
+
+/// How much shorter (relative) one lattice route must be than another to count as another
+/// way round for certain: 8 % (between 3 and 8 %, their taut lengths decide). Lattice costs differ more than lengths do — a window kept further from
+/// the walls (a margin), or a larger one, goes round each corner wider on the lattice, 3.5–4.5 %
+/// in all on the bundled maze's settings — so routes of the same homotopy stay within it,
+/// where a closed passage or a gap usually makes tens of per cent.
+const LATTICE_DETOUR: f64 = 0.08;
+
+/// How much shorter (relative) a route must be to count as another: 3 % (taut lengths, or
+/// the curves through a gap); lattice costs this close count as the same route.
+const MAX_DETOUR: f64 = 0.03;
 
 /// The anchor spacing along a taut path: `h/2` (2r by default). A C² curve through evenly
 /// spaced points of a path of straight legs and arcs of radius ρ strays from it mostly where
