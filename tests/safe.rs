@@ -210,7 +210,7 @@ fn maze() {
             no_slack: 0,
             certified: 60,
             collide: [48, 42, 46],
-            median_ratio: 0.126,
+            median_ratio: 0.12,
         },
     );
 }

@@ -542,9 +542,10 @@ fn taut_search(
 /// A shorter route through gaps the window lattice cannot pass, if there is one: the
 /// robot's square window (side 2r) is wider than its disk across a diagonal gap, so a gap
 /// between 2r and 2√2 r wide is lost to it. The lattice of the square inscribed in the disk
-/// (side r√2) passes every gap the disk does. Only if its lattice route is more than
-/// [`LATTICE_DETOUR`] shorter than `shortest` (the window lattice's), and then its path pulled
-/// taut at r more than [`MAX_DETOUR`] shorter than `length` (the curve found so far), is
+/// (side r√2) passes every gap the disk does. Only if its lattice route is shorter than
+/// `shortest` (the window lattice's) and passes between walls where the window cannot
+/// ([`blocked_sides`]), and then its path pulled taut at r is more than [`MAX_DETOUR`]
+/// shorter than `length` (the curve found so far), is
 /// the geodesic of a disk slightly larger than the robot computed, ρ = r + δ/4 (then r + δ/16, and never more than the ends' clearance): the
 /// shortest path with slack ρ − r for the curve to round its corners in. Returns its
 /// polyline (arcs as chords within (ρ − r)/8) and ρ; `None` if no gap route is shorter, or
@@ -565,13 +566,29 @@ fn through_gaps(
         .ok()?;
     let inscribed = lattice.find_path_with(a, b, SearchAlgorithm::Jps).ok()?;
     planner.keep(key, &lattice);
-    // Around each corner the smaller square cuts closer: a few per cent shorter on a maze
-    // (3.5–4.5 % on the bundled one's settings), not the tens of per cent of a gap.
-    if inscribed.cost >= (1.0 - LATTICE_DETOUR) * shortest {
+    // Around each corner the smaller square cuts closer (3.5–4.5 % shorter on the bundled
+    // maze's settings) without passing any gap: only a route that is shorter and passes
+    // between two walls the window cannot is pulled taut and compared.
+    let w = inscribed.waypoints(a, b, lattice.cell_size());
+    let grid = planner.grid();
+    // Jump points: the route between them is straight, checked every map cell. Where the
+    // window is blocked along a stretch of the route, the stretch passes between walls if
+    // they lie on opposite diagonal sides of it (or it hairpins round a wall's end).
+    let step = grid.resolution();
+    let mut sides = 0u8;
+    let mut passes_gap = false;
+    for s in w.windows(2) {
+        let n = ((s[1] - s[0]).norm() / step).ceil().clamp(1.0, 1e7) as usize;
+        for k in 0..n {
+            let q = blocked_sides(grid, s[0] + (s[1] - s[0]) * (k as f64 / n as f64), r);
+            sides = if q == 0 { 0 } else { sides | q };
+            passes_gap |= sides & 0b1001 == 0b1001 || sides & 0b0110 == 0b0110;
+        }
+    }
+    if inscribed.cost >= shortest || !passes_gap {
         return None;
     }
     let obstacles = planner.obstacles();
-    let w = inscribed.waypoints(a, b, lattice.cell_size());
     let shorter = |l: f64| l < (1.0 - MAX_DETOUR) * length;
     if !shorter(polyline_length(&taut::pull(&w, obstacles, r, 0.0))) {
         return None;
@@ -584,6 +601,36 @@ fn through_gaps(
         let g = geodesic(planner, a, b, rho, &budget).ok()?;
         (shorter(g.length) && rho - r > delta / 64.0).then(|| (g.polyline((rho - r) / 8.0), rho))
     })
+}
+
+/// The sides of the robot's square window (side 2r) centred at `p` on which it overlaps
+/// blocked cells (or the outside of the map), one bit per diagonal quadrant: 1 lower left,
+/// 2 upper left, 4 lower right, 8 upper right (cells straddling p's row or column count for
+/// none). A window more than 64 cells wide counts as blocked on every side.
+fn blocked_sides(grid: &crate::map::OccupancyGrid, p: Point2<f64>, r: f64) -> u8 {
+    let res = grid.resolution();
+    let o = grid.origin();
+    let span = |c: f64, o: f64| ((c - r - o) / res).floor()..((c + r - o) / res).ceil();
+    let (xs, ys) = (span(p.x, o.x), span(p.y, o.y));
+    if xs.end - xs.start > 64.0 || ys.end - ys.start > 64.0 {
+        return 0b1111;
+    }
+    let mut sides = 0;
+    for iy in ys.start as i64..ys.end as i64 {
+        for ix in xs.start as i64..xs.end as i64 {
+            let blocked = usize::try_from(ix)
+                .ok()
+                .zip(usize::try_from(iy).ok())
+                .is_none_or(|(ix, iy)| !grid.is_free(ix, iy));
+            let (x0, y0) = (o.x + ix as f64 * res, o.y + iy as f64 * res);
+            let (left, right) = (x0 + res <= p.x, x0 >= p.x);
+            let (below, above) = (y0 + res <= p.y, y0 >= p.y);
+            if blocked && (left || right) && (below || above) {
+                sides |= 1 << (usize::from(right) * 2 + usize::from(above));
+            }
+        }
+    }
+    sides
 }
 
 /// The length of a polyline (m).
