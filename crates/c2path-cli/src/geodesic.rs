@@ -8,7 +8,7 @@ use c2path::nalgebra::Point2;
 use c2path::{GeodesicOptions, Planner};
 use serde_json::json;
 
-use crate::{Failure, fail, load_map, parse_xy, write_outputs};
+use crate::{Failure, fail, parse_xy, write_outputs};
 
 /// Arguments of `c2path geodesic`.
 #[derive(clap::Args, Debug)]
@@ -25,7 +25,7 @@ pub struct GeodesicArgs {
     #[arg(long, default_value_t = 0.2, allow_hyphen_values = true)]
     robot_radius: f64,
     /// Metres per pixel of an image map.
-    #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = c2path::DEFAULT_RESOLUTION, allow_hyphen_values = true)]
     resolution: f64,
     /// World position X,Y of the image's bottom-left corner (m).
     #[arg(long, value_parser = parse_xy, allow_hyphen_values = true)]
@@ -43,7 +43,7 @@ pub struct GeodesicArgs {
 /// obstacles (`prepare_ms`, once per map in a library caller).
 pub fn run(args: &GeodesicArgs) -> Result<(), Failure> {
     let origin = args.origin.unwrap_or_else(Point2::origin);
-    let grid = load_map(&args.map, args.resolution, origin)?;
+    let grid = c2path::load_map(&args.map, args.resolution, origin)?;
     let options = GeodesicOptions::new().with_max_work(args.max_work);
     let t0 = Instant::now();
     let planner = Planner::new(grid);

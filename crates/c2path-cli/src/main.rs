@@ -4,14 +4,14 @@
 //! (start or goal blocked, or the goal unreachable).
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
 use c2path::nalgebra::Point2;
 use c2path::{
-    EndTurns, Error, FrontEnd, Method, OccupancyGrid, PlanOptions, PlanReport, Planner, Pose,
-    SearchAlgorithm, SearchLattice, Searcher, Thresholds,
+    DEFAULT_RESOLUTION, EndTurns, Error, FrontEnd, Method, PlanOptions, PlanReport, Planner, Pose,
+    SearchAlgorithm, SearchLattice, Searcher,
 };
 use clap::{Parser, Subcommand};
 use serde_json::{Value, json};
@@ -140,10 +140,6 @@ impl From<Error> for Failure {
     }
 }
 
-/// Metres per pixel of an image map when `--resolution` is not given: 5 cm, the usual
-/// resolution of ROS map_server maps (and of the bundled maze).
-const DEFAULT_RESOLUTION: f64 = 0.05;
-
 fn fail(message: impl Into<String>) -> Failure {
     Failure {
         code: 2,
@@ -210,24 +206,11 @@ fn parse_method(s: &str) -> Result<Method, String> {
     s.parse().map_err(|e: Error| e.to_string())
 }
 
-/// Loads a map by its extension.
-fn load_map(path: &Path, resolution: f64, origin: Point2<f64>) -> Result<OccupancyGrid, Failure> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    Ok(match ext.as_deref() {
-        Some("map") => c2path::load_movingai_map(path)?,
-        Some("yaml" | "yml") => c2path::load_ros_map(path)?,
-        _ => c2path::load_image(path, resolution, origin, Thresholds::default())?,
-    })
-}
-
 fn run_plan(args: &PlanArgs) -> Result<(), Failure> {
     let (grid, start, goal, map_name) = match &args.map {
         Some(path) => {
             let origin = args.origin.unwrap_or_else(Point2::origin);
-            let grid = load_map(path, args.resolution, origin)?;
+            let grid = c2path::load_map(path, args.resolution, origin)?;
             let (Some(start), Some(goal)) = (args.start, args.goal) else {
                 return Err(fail("--start and --goal are required with a map"));
             };

@@ -51,8 +51,8 @@ pub use clearance::{
 pub use curve::{
     ArcLengthTable, ArcLengthWalker, CubicBezier, CurvatureMax, CurveMetrics, DEFAULT_ACCURACY,
     DUPLICATE_TOLERANCE, MAX_ANCHORS, MAX_COORDINATE, MAX_SAMPLE_TURN, MAX_SAMPLES, MIN_ACCURACY,
-    Sample, Spline, SplineCurvatureMax, curve_metrics, heading_vector, sample, segment_length,
-    turning_rate,
+    Sample, Spline, SplineCurvatureMax, curve_metrics, heading_vector, sample, sample_at,
+    segment_length, turning_rate,
 };
 pub use error::{End, Error, Result};
 pub use geodesic::{
@@ -60,9 +60,9 @@ pub use geodesic::{
     geodesic,
 };
 pub use map::{
-    MAX_FILE_BYTES, MAX_IMAGE_SIDE, MAX_MAP_CELLS, Occupancy, OccupancyGrid, Scenario, Thresholds,
-    decode_image, load_image, load_movingai_map, load_scenarios, movingai_cell, parse_movingai_map,
-    parse_scenarios,
+    DEFAULT_RESOLUTION, MAX_FILE_BYTES, MAX_IMAGE_SIDE, MAX_MAP_CELLS, Occupancy, OccupancyGrid,
+    Scenario, Thresholds, decode_image, load_image, load_map, load_movingai_map, load_scenarios,
+    movingai_cell, parse_movingai_map, parse_scenarios,
 };
 #[cfg(feature = "ros")]
 pub use map::{

@@ -19,5 +19,5 @@ pub(crate) use quadrature::gauss_length;
 pub(crate) use sample::check_samples;
 #[cfg(test)]
 pub(crate) use sample::samples_from;
-pub use sample::{MAX_SAMPLE_TURN, MAX_SAMPLES, Sample, sample, turning_rate};
+pub use sample::{MAX_SAMPLE_TURN, MAX_SAMPLES, Sample, sample, sample_at, turning_rate};
 pub use spline::{DUPLICATE_TOLERANCE, MAX_ANCHORS, MAX_COORDINATE, Spline, heading_vector};

@@ -2,7 +2,7 @@
 
 use super::arclength::ArcLengthTable;
 use super::spline::Spline;
-use crate::error::{Error, Result, positive};
+use crate::error::{Error, Result, finite, positive};
 
 /// The most samples a plan may ask for (`length / sample_step`): 10⁶, a 10 km path at 1 cm.
 ///
@@ -80,17 +80,7 @@ pub fn sample(spline: &Spline, table: &ArcLengthTable, step: f64) -> Result<Vec<
         });
     }
     let n = n as usize;
-    let at = |s: f64, seg: usize, u: f64| {
-        let b = &spline.segments()[seg];
-        let p = b.eval(u);
-        Sample {
-            s,
-            x: p.x,
-            y: p.y,
-            heading: b.heading(u),
-            curvature: b.curvature(u),
-        }
-    };
+    let at = |s: f64, seg: usize, u: f64| point(spline, s, seg, u);
     let mut out = Vec::with_capacity(n + 2);
     let mut walker = table.walker();
     let mut extra: Vec<(f64, usize, f64)> = Vec::new();
@@ -155,6 +145,39 @@ pub fn sample(spline: &Spline, table: &ArcLengthTable, step: f64) -> Result<Vec<
     Ok(out)
 }
 
+/// The sample of `spline` at parameter `u` of segment `seg`, labelled with arc length `s`.
+fn point(spline: &Spline, s: f64, seg: usize, u: f64) -> Sample {
+    let b = &spline.segments()[seg];
+    let p = b.eval(u);
+    Sample {
+        s,
+        x: p.x,
+        y: p.y,
+        heading: b.heading(u),
+        curvature: b.curvature(u),
+    }
+}
+
+/// The point of `spline` at arc length `s` from its start (eq. 16, through
+/// [`ArcLengthTable::locate`]): what [`sample`] gives at that arc length, for a controller
+/// that wants points at its own rate. `table` must be the table of `spline`.
+///
+/// # Errors
+/// [`Error::NonFinite`] for a NaN or infinite `s`; [`Error::OutOfRange`] outside
+/// `[0, table.total_length()]`.
+pub fn sample_at(spline: &Spline, table: &ArcLengthTable, s: f64) -> Result<Sample> {
+    finite("arc length", s)?;
+    if !(0.0..=table.total_length()).contains(&s) {
+        return Err(Error::OutOfRange {
+            name: "arc length",
+            value: s,
+            expected: "must be in [0, the path's length]",
+        });
+    }
+    let (seg, u) = table.locate(s);
+    Ok(point(spline, s, seg, u))
+}
+
 /// The rate (1/m) at which the heading turns between two samples, `|Δψ| / Δs` with the
 /// angle difference taken the short way round (a cusp, where the tangent reverses between
 /// them, turns by π).
@@ -217,5 +240,57 @@ mod tests {
         let p = Sample::from([1.0, 2.0, 3.0, 0.5, -2.0]);
         assert_eq!(p.heading, 0.5);
         assert_eq!(<[f64; 5]>::from(p), [1.0, 2.0, 3.0, 0.5, -2.0]);
+    }
+
+    /// `sample_at` is the point of a straight segment at its arc length (closed form), agrees
+    /// with `sample` on a curved spline, and refuses arc lengths off the curve.
+    #[test]
+    fn sample_at_is_the_point_at_that_arc_length() {
+        use crate::curve::DEFAULT_ACCURACY;
+        use nalgebra::Point2;
+        let line = Spline::fit(
+            &[Point2::new(1.0, 2.0), Point2::new(4.0, 6.0)],
+            0.927_295_218_001_612_2,
+            0.927_295_218_001_612_2,
+        )
+        .unwrap();
+        let table = ArcLengthTable::new(&line, DEFAULT_ACCURACY).unwrap();
+        assert!((table.total_length() - 5.0).abs() < 1e-9);
+        let p = sample_at(&line, &table, 2.5).unwrap();
+        assert!(
+            (p.x - 2.5).abs() < 1e-9 && (p.y - 4.0).abs() < 1e-9,
+            "{p:?}"
+        );
+        assert!(p.curvature.abs() < 1e-9 && (p.heading - 0.927_295_218_001_612_2).abs() < 1e-9);
+        let anchors = [
+            Point2::new(0.0, 0.0),
+            Point2::new(1.0, 1.0),
+            Point2::new(2.0, 0.0),
+            Point2::new(3.0, 1.5),
+        ];
+        let curve = Spline::fit(&anchors, 0.0, 1.0).unwrap();
+        let table = ArcLengthTable::new(&curve, DEFAULT_ACCURACY).unwrap();
+        let samples = sample(&curve, &table, 0.05).unwrap();
+        for q in &samples {
+            let p = sample_at(&curve, &table, q.s).unwrap();
+            assert_eq!(p.s, q.s);
+            for (a, b) in [
+                (p.x, q.x),
+                (p.y, q.y),
+                (p.heading, q.heading),
+                (p.curvature, q.curvature),
+            ] {
+                assert!((a - b).abs() < 1e-6, "{p:?} {q:?}");
+            }
+        }
+        let end = table.total_length();
+        assert!(sample_at(&curve, &table, end).is_ok());
+        for (s, kind) in [
+            (f64::NAN, "non-finite"),
+            (-1e-9, "out-of-range"),
+            (end + 1e-6, "out-of-range"),
+        ] {
+            assert_eq!(sample_at(&curve, &table, s).unwrap_err().kind(), kind);
+        }
     }
 }
