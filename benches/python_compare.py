@@ -118,12 +118,7 @@ class AStarPlanner:
                     open_set[node] = (cost + mc, c_id)
         else:
             raise RuntimeError("the baseline's A* found no path")
-        rx, ry, node = [], [], goal
-        while node is not None:
-            rx.append(self.calc_grid_position(node[0], self.min_x))
-            ry.append(self.calc_grid_position(node[1], self.min_y))
-            node = closed_set[node][1]
-        return rx[::-1], ry[::-1]
+        return self.calc_final_path(goal, lambda n: closed_set[n][1])
 
     def planning(self, sx, sy, gx, gy):
         start = (self.calc_xy_index(sx, self.min_x), self.calc_xy_index(sy, self.min_y))
@@ -151,11 +146,15 @@ class AStarPlanner:
                     heapq.heappush(open_heap, (c + heuristic(node), node))
         else:
             raise RuntimeError("the baseline's A* found no path")
+        return self.calc_final_path(goal, parent.get)
+
+    def calc_final_path(self, goal, parent_of):
+        """The path backtracked from the goal by `parent_of`, from the start."""
         rx, ry, node = [], [], goal
         while node is not None:
             rx.append(self.calc_grid_position(node[0], self.min_x))
             ry.append(self.calc_grid_position(node[1], self.min_y))
-            node = parent[node]
+            node = parent_of(node)
         return rx[::-1], ry[::-1]
 
 
