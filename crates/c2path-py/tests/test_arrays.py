@@ -95,3 +95,25 @@ def test_row_order_decides_where_the_wall_is():
     flipped = c2path.Planner(c2path.OccupancyGrid.from_array(mask, 0.05, bottom_up=True))
     around = flipped.plan((0.5, 0.5, 0.0), (2.5, 0.5, 0.0))
     assert around.length > 2.2 and around.clearance["certified"]
+
+
+def test_check_curve_measures_a_plan_as_the_planner_did(maze_planner, setting1):
+    plan = maze_planner.plan(*setting1, method="reproduce")
+    m = maze_planner.check_curve(plan.segments)
+    assert m["length"] == plan.length and m["max_abs_curvature"] == plan.max_abs_curvature
+    assert m["clearance"]["certified"] is False  # the paper's method cuts a wall here
+    assert m["clearance"]["min_distance"] == plan.clearance["min_distance"]
+    assert len(m["clearance"]["violations"]) == len(plan.clearance["violations"])
+    # A straight segment through the maze's outer wall, as a Bezier with thirds as inner points.
+    a, b = np.array([0.55, 7.925]), np.array([0.55, 9.0])
+    line = np.array([[a, a + (b - a) / 3, a + 2 * (b - a) / 3, b]])
+    hit = maze_planner.check_curve(line, robot_radius=0.1)
+    assert hit["length"] == pytest.approx(1.075, abs=1e-9) and hit["max_abs_curvature"] == 0.0
+    assert not hit["clearance"]["collision_free"] and hit["clearance"]["min_distance"] == 0.0
+    with pytest.raises(c2path.Error) as e:
+        maze_planner.check_curve(np.zeros((2, 3, 2)))
+    assert e.value.kind == "input"
+    broken = np.concatenate([line, line + 1.0])  # the second segment does not start at the first's end
+    with pytest.raises(c2path.Error) as e:
+        maze_planner.check_curve(broken)
+    assert e.value.kind == "bad-anchors"

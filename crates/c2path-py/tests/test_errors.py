@@ -1,9 +1,9 @@
 """Every error the package can raise: the core's kinds (Error::kind) as c2path.Error /
 c2path.NoPathError, the binding's "input" errors, and TypeErrors; bad input never crashes.
 
-Not reachable through this API (covered by the core's tests): "budget-exceeded" (the geodesic's
-work budget) and "bad-anchors" (a spline fitted from unusable anchors, which the planner never
-passes on)."""
+"bad-anchors" (a curve whose segments do not join) is raised by Planner.check_curve, tested
+in test_arrays.py. Not reachable through this API (covered by the core's tests):
+"budget-exceeded", the geodesic's work budget."""
 
 import math
 

@@ -156,6 +156,13 @@ class Planner:
         profile: Optional[dict[str, Any]] = None,
     ) -> Plan:
         """Plans from ``start`` to ``goal``; ``None`` is the core's default (``defaults()``)."""
+    def check_curve(
+        self,
+        segments: npt.NDArray[np.float64],
+        robot_radius: Optional[float] = None,
+    ) -> dict[str, Any]:
+        """Any curve as (n, 4, 2) Bezier control points, measured by the core: ``length``,
+        ``max_abs_curvature`` (exact) and ``clearance`` (the certified check)."""
     def plan_many(
         self,
         queries: Iterable[Tuple[Pose, Pose]],
