@@ -57,3 +57,30 @@ def test_a_failed_query_in_a_batch(maze_planner):
     assert e.value.kind == "input"
     settings = maze_settings()
     assert len(settings) == 2
+
+
+def test_planning_releases_the_gil(maze_planner):
+    """While a worker thread is inside plan_many, the main thread keeps running Python code:
+    with the GIL held it could not run a single bytecode until the call returned."""
+    import threading
+    import time
+
+    span = {}
+
+    def work():
+        span["t0"] = time.perf_counter()
+        maze_planner.plan_many(queries() * 4, threads=1)
+        span["t1"] = time.perf_counter()
+
+    worker = threading.Thread(target=work)
+    ticks = []
+    worker.start()
+    while worker.is_alive():
+        ticks.append(time.perf_counter())
+    worker.join()
+    t0, t1 = span["t0"], span["t1"]
+    inside = [t for t in ticks if t0 < t < t1]
+    assert t1 - t0 > 0.005
+    # Ticks cover the call: no gap longer than a few switch intervals.
+    gaps = [b - a for a, b in zip(inside, inside[1:])]
+    assert len(inside) > 100 and max(gaps) < 0.5 * (t1 - t0), (len(inside), max(gaps), t1 - t0)
