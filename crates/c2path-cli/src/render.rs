@@ -800,7 +800,7 @@ mod tests {
     }
 
     /// The playground colours each method as the pictures do (issue 12): the page's palette
-    /// file must hold `method_colour` for every method and for an unknown one.
+    /// file must hold `method_colour` for every method and for an unknown one, and `TURN`.
     #[test]
     fn the_page_palette_is_the_pictures() {
         let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../web/src/palette.js");
@@ -817,5 +817,7 @@ mod tests {
             page_colour(&palette, "OTHER_METHOD_COLOR"),
             Some(method_colour("another")),
         );
+        // The turns in place (issue 14) look the same on the page.
+        assert_eq!(page_colour(&palette, "TURN_COLOR"), Some(TURN));
     }
 }

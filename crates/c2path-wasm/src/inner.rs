@@ -3,7 +3,10 @@
 //! coordinates). The `#[wasm_bindgen]` skin in `lib.rs` only moves values across the boundary.
 
 use c2path::nalgebra::Point2;
-use c2path::{End, Error, MapMode, Occupancy, OccupancyGrid, PlanOptions, Pose, RosMapYaml};
+use c2path::{
+    ArcLengthTable, DEFAULT_ACCURACY, End, Error, MapMode, Occupancy, OccupancyGrid, PlanOptions,
+    Pose, RosMapYaml, Spline,
+};
 use serde::Deserialize;
 use serde::de::{Deserializer, Visitor};
 
@@ -281,6 +284,47 @@ pub fn fill_rect(
     changed
 }
 
+/// Where a curve has its largest |κ|, for the page's chart and map marker.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct CurvaturePeak {
+    /// The largest |κ| (1/m): [`Spline::max_abs_curvature`], a plan's `max_abs_curvature`.
+    pub value: f64,
+    /// The signed κ there (1/m; positive turns left).
+    pub curvature: f64,
+    /// The segment it is on.
+    pub segment: usize,
+    /// Its parameter `u ∈ [0, 1]` on that segment.
+    pub u: f64,
+    /// Its arc length from the start (m, eq. 15).
+    pub s: f64,
+    /// Its position (m).
+    pub x: f64,
+    /// Its position (m).
+    pub y: f64,
+}
+
+/// The core's exact maximum of |κ| over `spline` and where it is.
+///
+/// # Errors
+/// None in practice: the arc-length table's accuracy is the core's valid default.
+pub fn curvature_peak(spline: &Spline) -> Result<CurvaturePeak> {
+    let peak = spline.max_abs_curvature_at();
+    let segment = &spline.segments()[peak.segment];
+    let s = ArcLengthTable::new(spline, DEFAULT_ACCURACY)?
+        .length_at(peak.segment, peak.u)
+        .unwrap_or(0.0);
+    let p = segment.eval(peak.u);
+    Ok(CurvaturePeak {
+        value: peak.value,
+        curvature: segment.curvature(peak.u),
+        segment: peak.segment,
+        u: peak.u,
+        s,
+        x: p.x,
+        y: p.y,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -425,5 +469,38 @@ mod tests {
             .unwrap();
         let codes: Vec<u8> = (0..12).map(|i| [0, 1, 2][i % 3]).collect();
         assert_eq!(image_codes(&g), codes);
+    }
+
+    #[test]
+    fn the_curvature_peak_is_the_plans_max_and_lies_on_its_samples_path() {
+        let grid = room();
+        let plan = Planner::new(grid)
+            .plan(
+                Pose::new(0.4, 0.4, 0.0),
+                // A goal heading back the way the path arrives: a tight end.
+                Pose::new(1.6, 1.1, 2.5),
+                &PlanOptions::default().with_method(Method::Reproduce),
+            )
+            .unwrap();
+        let p = curvature_peak(&plan.spline).unwrap();
+        assert_eq!(p.value, plan.max_abs_curvature);
+        assert_eq!(
+            p.curvature.abs(),
+            p.value,
+            "κ(u) there is the maximum itself"
+        );
+        assert!((0.0..=plan.length + 1e-9).contains(&p.s), "s = {}", p.s);
+        // The samples pass through the peak's position at its arc length (to the sample
+        // spacing's chord error).
+        let near = plan
+            .samples
+            .iter()
+            .min_by(|a, b| (a.s - p.s).abs().total_cmp(&(b.s - p.s).abs()))
+            .unwrap();
+        let d = ((near.x - p.x).powi(2) + (near.y - p.y).powi(2)).sqrt();
+        assert!(
+            d <= (near.s - p.s).abs() + 1e-6,
+            "sample {near:?} vs peak {p:?}"
+        );
     }
 }

@@ -82,6 +82,17 @@ pub fn version() -> String {
     env!("CARGO_PKG_VERSION").to_string()
 }
 
+/// Where the curve `segments` (a plan's `segments`: four `[x, y]` control points each) has its
+/// largest |κ|, by the core's exact maximum: `{ value, curvature, segment, u, s, x, y }` —
+/// `value` is the plan's `max_abs_curvature`, `curvature` the signed κ there, `s` its arc
+/// length (m). For the page's κ(s) chart (a spike narrower than the sample step) and map.
+#[wasm_bindgen(js_name = curvaturePeak)]
+pub fn curvature_peak(segments: JsValue) -> Result<JsValue, JsValue> {
+    let spline: c2path::Spline = serde_wasm_bindgen::from_value(segments)
+        .map_err(|e| throw(Failure::input(format!("segments: {e}"))))?;
+    to_js(&inner::curvature_peak(&spline).map_err(throw)?)
+}
+
 /// A [`Failure`] as a thrown JavaScript `Error` with `kind` and `end` properties.
 fn throw(f: Failure) -> JsValue {
     let e = js_sys::Error::new(&f.message);
