@@ -6,13 +6,14 @@ import init, { defaults, methods, version } from '../pkg/c2path_wasm.js';
 import { drawCharts } from './charts.js';
 import { refresh, wireControls } from './controls.js';
 import { $, showError } from './dom.js';
-import { applyHash, hashText, scheduleHash } from './hash.js';
+import { applyHash, isOwnHash, scheduleHash } from './hash.js';
+import { commitSoon } from './history.js';
 import { exposeForTests } from './hooks.js';
-import { wireMap } from './input.js';
-import { kScale, updateLegend } from './legend.js';
-import { primaryResult, replan } from './planning.js';
+import { refreshReadout, wireMap } from './input.js';
+import { replan } from './planning.js';
+import { currentScene } from './scene.js';
 import { showResults } from './stats.js';
-import { drawRadius, frame, init as initState, on, state } from './state.js';
+import { frame, init as initState, on } from './state.js';
 import { MapView } from './view.js';
 
 const view = new MapView($('map'));
@@ -22,25 +23,18 @@ on('map', (map) => {
   document.documentElement.style.setProperty('--map-aspect', String(view.window.w / view.window.h));
   $('map').setAttribute('aria-label', `Map “${map.name}”, ${map.width} × ${map.height} px at ${map.resolution} m/px, with the planned path.`);
 });
-on('cells', (indices) => view.paintCells(indices));
+on('cells', (indices) => {
+  view.paintCells(indices);
+  refreshReadout(view);
+});
 on('plan', () => {
   replan();
   showResults();
   scheduleHash();
+  commitSoon();
 });
 on('draw', () => {
-  const r = primaryResult();
-  view.render({
-    results: state.results,
-    poses: { start: state.start, goal: state.goal },
-    radius: drawRadius(),
-    show: state.show,
-    kScale: kScale(),
-    preview: state.preview,
-    focus: document.activeElement === $('map') ? state.focus : null,
-    blocked: r?.error?.end ?? null,
-    insets: { top: $('overlay-top').offsetHeight + 14, bottom: 26 },
-  });
+  view.render(currentScene());
   drawCharts();
 });
 
@@ -49,10 +43,13 @@ async function main() {
   initState(methods(), defaults());
   $('version').textContent = version();
   exposeForTests(view);
+  // The header's height, for the map's height on the first screen (style.css).
+  const header = document.querySelector('.topbar');
+  new ResizeObserver(() => document.documentElement.style.setProperty('--header-h', `${header.offsetHeight}px`)).observe(header);
   wireControls();
   wireMap(view);
   window.addEventListener('hashchange', async () => {
-    if (location.hash === hashText()) return;
+    if (isOwnHash(location.hash)) return;
     await applyHash(location.hash);
     refresh();
   });

@@ -14,11 +14,14 @@ const tickText = (v, step) => {
   return v.toFixed(Math.min(d, 3));
 };
 
-/** Sizes the canvas backing store to its CSS box × devicePixelRatio; returns the CSS size. */
-export function fitCanvas(canvas) {
-  const dpr = window.devicePixelRatio || 1;
-  const w = Math.max(1, Math.round(canvas.clientWidth));
-  const h = Math.max(1, Math.round(canvas.clientHeight));
+/**
+ * Sizes the canvas backing store to its CSS box × devicePixelRatio (or to `size` = { w, h,
+ * dpr }, for a canvas off the page); returns the CSS size.
+ */
+export function fitCanvas(canvas, size) {
+  const dpr = size?.dpr ?? (window.devicePixelRatio || 1);
+  const w = Math.max(1, Math.round(size?.w ?? canvas.clientWidth));
+  const h = Math.max(1, Math.round(size?.h ?? canvas.clientHeight));
   if (canvas.width !== Math.round(w * dpr) || canvas.height !== Math.round(h * dpr)) {
     canvas.width = Math.round(w * dpr);
     canvas.height = Math.round(h * dpr);
@@ -30,11 +33,14 @@ export function fitCanvas(canvas) {
 
 /**
  * Draws `series` = [{ x: Float64Array, y: Float64Array, color, width, label }] with the
- * options { xLabel, yLabel, symmetric (y range ±max), yLimit (cap of that max), yMin,
- * shade: [[x0, x1]], shadeColor, empty (text when there is nothing to show) }.
+ * options { xLabel, yLabel, symmetric (y range ±max), yLimit (cut the range at ±yLimit),
+ * note (text in the plot's top right, e.g. what the cut hides), marks ([{ x, y, color }]:
+ * points marked with a triangle, at the cut when beyond it), yMin, shade: [[x0, x1]],
+ * shadeColor, empty (text when there is nothing to show), size ({ w, h, dpr }: draw off the
+ * page at that size) }. Sets `data-y-top` on the canvas: the top of the y range drawn.
  */
 export function drawChart(canvas, series, opts = {}) {
-  const { ctx, w, h } = fitCanvas(canvas);
+  const { ctx, w, h } = fitCanvas(canvas, opts.size);
   const css = getComputedStyle(canvas);
   const ink = css.getPropertyValue('--chart-ink').trim() || '#334155';
   const grid = css.getPropertyValue('--chart-grid').trim() || '#e2e8f0';
@@ -69,8 +75,7 @@ export function drawChart(canvas, series, opts = {}) {
     if (opts.yLimit && yAbs > opts.yLimit) {
       yAbs = opts.yLimit;
       clipped = true;
-    }
-    yAbs = yAbs > 0 ? yAbs * 1.05 : 1;
+    } else yAbs = yAbs > 0 ? yAbs * 1.05 : 1;
     yMin = -yAbs;
     yMax = yAbs;
   } else {
@@ -145,13 +150,7 @@ export function drawChart(canvas, series, opts = {}) {
   ctx.textBaseline = 'middle';
   ctx.fillText(opts.yLabel || '', 0, 0);
   ctx.restore();
-  if (clipped) {
-    ctx.textAlign = 'right';
-    ctx.textBaseline = 'top';
-    ctx.globalAlpha = 0.7;
-    ctx.fillText('peaks clipped', pad.l + pw - 4, pad.t + 3);
-    ctx.globalAlpha = 1;
-  }
+  canvas.dataset.yTop = String(yMax);
 
   if (empty) {
     ctx.fillStyle = ink;
@@ -194,4 +193,42 @@ export function drawChart(canvas, series, opts = {}) {
     ctx.stroke();
   }
   ctx.restore();
+  if (clipped) {
+    // The cut: dashed lines at ±yLimit.
+    ctx.strokeStyle = ink;
+    ctx.globalAlpha = 0.6;
+    ctx.setLineDash([4, 3]);
+    for (const y of [yMin, yMax]) {
+      ctx.beginPath();
+      ctx.moveTo(pad.l, Math.round(Y(y)) + 0.5);
+      ctx.lineTo(pad.l + pw, Math.round(Y(y)) + 0.5);
+      ctx.stroke();
+    }
+    ctx.setLineDash([]);
+    ctx.globalAlpha = 1;
+  }
+  for (const m of opts.marks || []) {
+    // A triangle at the point, pointing out of the plot when the point is beyond the cut.
+    const out = m.y > yMax ? -1 : m.y < yMin ? 1 : 0;
+    const px = X(m.x);
+    const py = Y(Math.min(yMax, Math.max(yMin, m.y)));
+    const dir = out || (m.y >= 0 ? -1 : 1);
+    ctx.fillStyle = m.color;
+    ctx.beginPath();
+    ctx.moveTo(px, py + dir * 1);
+    ctx.lineTo(px - 5, py - dir * 8);
+    ctx.lineTo(px + 5, py - dir * 8);
+    ctx.closePath();
+    ctx.fill();
+  }
+  if (opts.note) {
+    ctx.font = font;
+    const tw = ctx.measureText(opts.note).width;
+    ctx.fillStyle = 'rgba(255,255,255,0.85)';
+    ctx.fillRect(pad.l + pw - tw - 8, pad.t + 2, tw + 6, 15);
+    ctx.fillStyle = ink;
+    ctx.textAlign = 'right';
+    ctx.textBaseline = 'top';
+    ctx.fillText(opts.note, pad.l + pw - 5, pad.t + 4);
+  }
 }

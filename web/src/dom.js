@@ -16,9 +16,33 @@ export const numberText = (v) => (v === null || v === undefined || !Number.isFin
 
 /** The number in input `el`: NaN if not a number; empty is null if `optional`, else NaN. */
 export function readNumber(el, optional) {
-  if (el.value.trim() === '') return optional ? null : NaN;
-  const v = el.valueAsNumber;
+  const text = el.value.trim();
+  if (text === '') return optional ? null : NaN;
+  const v = /^[+-]?(\d+\.?\d*|\.\d+)(e[+-]?\d+)?$/i.test(text) ? Number(text) : NaN;
   return Number.isFinite(v) ? v : NaN;
+}
+
+/**
+ * Reads input `el` as the field `spec` = { label, unit, min, max, optional }: { value } (null
+ * for an empty optional field) or { error } — a message that names the field.
+ */
+export function readField(el, spec) {
+  const v = readNumber(el, spec.optional);
+  const unit = spec.unit ? ` ${spec.unit}` : '';
+  const text = el.value.trim();
+  if (v === null) return { value: null };
+  if (Number.isNaN(v)) return { error: text === '' ? `${spec.label}: enter a number` : `${spec.label}: “${text}” is not a number` };
+  if (spec.min !== undefined && v < spec.min) return { error: `${spec.label}: ${text} is below its minimum ${spec.min}${unit}` };
+  if (spec.max !== undefined && v > spec.max) return { error: `${spec.label}: ${text} is above its maximum ${spec.max}${unit}` };
+  return { value: v };
+}
+
+/** `deg` as the same heading in (−180°, 180°]. */
+export function normalizeDeg(deg) {
+  if (!Number.isFinite(deg)) return deg;
+  let r = ((deg % 360) + 360) % 360;
+  if (r > 180) r -= 360;
+  return +r.toFixed(9) || 0;
 }
 
 /** Shows `text` in a toast and tells screen readers. */

@@ -3,15 +3,18 @@
 //
 //   #map=maze1&s=0.55,7.925,0&g=9.5,0.575,-90&r=0.2&h=&c=&m=reproduce&cmp=0&show=w&edits=…
 //
-// `edits` is the map's difference from its preset, run-length encoded (see encodeCells); a
-// loaded map small enough is in the link whole (`size`, `res`, `o`, `cells`).
+// `ez` is the map's difference from its preset and `z` a loaded map whole (with `size`, `res`,
+// `o`): the cells bit-packed (two bits each), deflated (CompressionStream) and base64url
+// coded. A loaded map whose code is still longer than MAP_LINK_LIMIT stays out of the link,
+// and Copy link says so. Older links' run-length codes (`edits`, `cells`) still open.
 
-import { flash } from './dom.js';
+import { flash, normalizeDeg } from './dom.js';
 import { setAll } from './editing.js';
 import { PRESETS, plannerFromCodes, useCustomMap, usePreset } from './maps.js';
 import { DEFAULT_SHOW, state } from './state.js';
 
-const CUSTOM_HASH_LIMIT = 16000; // longest cell code of a loaded map kept in the link
+/** The longest map code (characters) a link carries. */
+export const MAP_LINK_LIMIT = 16000;
 const SHOW_KEYS = { waypoints: 'w', anchors: 'a', polygon: 'p', disks: 'd' };
 
 const num = (v) => {
@@ -24,7 +27,7 @@ const fmt = (x) => (x === null || x === undefined ? '' : String(+x.toFixed(6)));
 function pose(text) {
   if (!text) return null;
   const v = text.split(',').map(Number);
-  return v.length === 3 && v.every(Number.isFinite) ? { x: v[0], y: v[1], deg: v[2] } : null;
+  return v.length === 3 && v.every(Number.isFinite) ? { x: v[0], y: v[1], deg: normalizeDeg(v[2]) } : null;
 }
 
 /** The hash of `settings` (state.js; see the module comment), plus the `extras` parameters. */
@@ -72,17 +75,8 @@ export function decodeState(hash) {
   return out;
 }
 
-// --- run-length coding of a cell array -------------------------------------------------------
-// A sequence of (value, run length) pairs as LEB128 varints, then base64url. Maps differ from
-// their preset in a few strokes, so the runs are long and the text short.
-
-function pushVarint(bytes, n) {
-  while (n >= 0x80) {
-    bytes.push((n & 0x7f) | 0x80);
-    n >>>= 7;
-  }
-  bytes.push(n);
-}
+// --- base64url, and the run-length code of older links ----------------------------------
+// Older links code cells as (value, run length) pairs of LEB128 varints, then base64url.
 
 function toBase64Url(bytes) {
   let s = '';
@@ -99,22 +93,7 @@ function fromBase64Url(text) {
   return out;
 }
 
-/** Run-length code of `cells` (small non-negative integers). */
-export function encodeCells(cells) {
-  const bytes = [];
-  let i = 0;
-  while (i < cells.length) {
-    const v = cells[i];
-    let j = i + 1;
-    while (j < cells.length && cells[j] === v) j++;
-    pushVarint(bytes, v);
-    pushVarint(bytes, j - i);
-    i = j;
-  }
-  return toBase64Url(bytes);
-}
-
-/** Inverse of encodeCells; null if `text` is not a valid code of `length` cells. */
+/** The cells of an older link's run-length code; null if `text` is not a valid code of `length` cells. */
 export function decodeCells(text, length) {
   let bytes;
   try {
@@ -146,20 +125,7 @@ export function decodeCells(text, length) {
   return pos === length ? out : null;
 }
 
-/** The edit code of `cells` against `base`: 0 unchanged, else 1 + the new code. */
-export function encodeEdits(base, cells) {
-  const diff = new Uint8Array(cells.length);
-  let any = false;
-  for (let i = 0; i < cells.length; i++) {
-    if (cells[i] !== base[i]) {
-      diff[i] = cells[i] + 1;
-      any = true;
-    }
-  }
-  return any ? encodeCells(diff) : '';
-}
-
-/** `base` with the edits of `text` applied (a new array), or null if `text` does not fit. */
+/** `base` with the edits of an older link's `text` applied (a new array), or null if `text` does not fit. */
 export function applyEdits(base, text) {
   const diff = decodeCells(text, base.length);
   if (!diff) return null;
@@ -173,28 +139,97 @@ export function applyEdits(base, text) {
   return out;
 }
 
-// --- the page's hash ---------------------------------------------------------------------
+// --- bit-packed, deflated cell codes ------------------------------------------------------
 
-/** The hash of the current state. */
-export function hashText() {
-  const m = state.map;
-  const extras = {};
-  if (state.preset === 'custom') {
-    const code = encodeCells(m.cells);
-    if (code.length <= CUSTOM_HASH_LIMIT) {
-      Object.assign(extras, { size: `${m.width}x${m.height}`, res: String(m.resolution), o: `${m.originX},${m.originY}`, cells: code });
-    }
-  } else {
-    const edits = encodeEdits(m.base, m.cells);
-    if (edits) extras.edits = edits;
-  }
-  return encodeState(state, extras);
+/** `codes` (each 0..3), four to a byte, the first in the low bits. */
+export function packCodes(codes) {
+  const out = new Uint8Array(Math.ceil(codes.length / 4));
+  for (let i = 0; i < codes.length; i++) out[i >> 2] |= (codes[i] & 3) << (2 * (i & 3));
+  return out;
 }
 
-/** Puts the current state in the address bar (without a history entry). */
-export function writeHash() {
-  const h = hashText();
-  if (h !== location.hash) history.replaceState(null, '', h);
+/** The first `length` codes of `packed`. */
+export function unpackCodes(packed, length) {
+  const out = new Uint8Array(length);
+  for (let i = 0; i < length; i++) out[i] = (packed[i >> 2] >> (2 * (i & 3))) & 3;
+  return out;
+}
+
+async function through(bytes, stream) {
+  return new Uint8Array(await new Response(new Blob([bytes]).stream().pipeThrough(stream)).arrayBuffer());
+}
+
+/** The link code of `codes` (0..3 each): packed, deflated, base64url. */
+export async function compressCodes(codes) {
+  return toBase64Url(await through(packCodes(codes), new CompressionStream('deflate')));
+}
+
+/** The `length` codes of a link code, or null if it is not one. */
+export async function decompressCodes(text, length) {
+  try {
+    const packed = await through(fromBase64Url(text), new DecompressionStream('deflate'));
+    return packed.length === Math.ceil(length / 4) ? unpackCodes(packed, length) : null;
+  } catch {
+    return null;
+  }
+}
+
+/** The edit codes of `cells` against `base` (0 unchanged, else 1 + the new code), or null. */
+function editCodes(base, cells) {
+  const diff = new Uint8Array(cells.length);
+  let any = false;
+  for (let i = 0; i < cells.length; i++) {
+    if (cells[i] !== base[i]) {
+      diff[i] = cells[i] + 1;
+      any = true;
+    }
+  }
+  return any ? diff : null;
+}
+
+/** `base` with the edit codes `diff` applied (a new array), or null if they do not fit. */
+function withEdits(base, diff) {
+  if (!diff || diff.length !== base.length) return null;
+  const out = base.slice();
+  for (let i = 0; i < out.length; i++) if (diff[i] > 0) out[i] = diff[i] - 1;
+  return out;
+}
+
+// --- the page's hash ---------------------------------------------------------------------
+
+/**
+ * The hash of the current state: { hash, dropped } — `dropped` is the length of a loaded
+ * map's code when it is too long for the link (the link then opens the default maze).
+ */
+export async function linkState() {
+  const m = state.map;
+  const extras = {};
+  let dropped = 0;
+  if (state.preset === 'custom') {
+    const code = await compressCodes(m.cells);
+    if (code.length <= MAP_LINK_LIMIT) {
+      Object.assign(extras, { size: `${m.width}x${m.height}`, res: String(m.resolution), o: `${m.originX},${m.originY}`, z: code });
+    } else dropped = code.length;
+  } else {
+    const diff = editCodes(m.base, m.cells);
+    if (diff) extras.ez = await compressCodes(diff);
+  }
+  return { hash: encodeState(state, extras), dropped };
+}
+
+/** The hash of the current state. */
+export const hashText = async () => (await linkState()).hash;
+
+let written = '';
+/** Whether `hash` is the one the page wrote last (not the user's). */
+export const isOwnHash = (hash) => hash === written;
+
+/** Puts the current state in the address bar (without a history entry); resolves to linkState(). */
+export async function writeHash() {
+  const link = await linkState();
+  written = link.hash;
+  if (link.hash !== location.hash) history.replaceState(null, '', link.hash);
+  return link;
 }
 
 let hashTimer = 0;
@@ -204,12 +239,14 @@ export function scheduleHash() {
   hashTimer = setTimeout(writeHash, 200);
 }
 
-/** The map of a link's `cells` (a loaded map), or null if there is none or it is unusable. */
-function linkedMap(h) {
+/** The map of a link's `z` or `cells` (a loaded map), or null if there is none or it is unusable. */
+async function linkedMap(h) {
   const [w, hh] = (h.params.get('size') || '').split('x').map(Number);
   const res = Number(h.params.get('res'));
   const [ox, oy] = (h.params.get('o') || '').split(',').map(Number);
-  const cells = w > 0 && hh > 0 && w * hh <= 1 << 24 ? decodeCells(h.params.get('cells'), w * hh) : null;
+  const ok = w > 0 && hh > 0 && w * hh <= 1 << 24;
+  const z = h.params.get('z');
+  const cells = !ok ? null : z ? await decompressCodes(z, w * hh) : decodeCells(h.params.get('cells'), w * hh);
   if (!cells || !(res > 0) || !Number.isFinite(ox) || !Number.isFinite(oy)) return null;
   try {
     return { planner: plannerFromCodes(w, hh, res, ox, oy, cells), name: 'map from link', start: h.start, goal: h.goal, radius: null };
@@ -222,12 +259,15 @@ function linkedMap(h) {
 /** Applies the state in `hash`: the map (and its edits), then the settings. */
 export async function applyHash(hash) {
   const h = decodeState(hash);
-  const linked = h.preset === 'custom' && h.params.get('cells') ? linkedMap(h) : null;
+  const linked = h.preset === 'custom' && (h.params.get('z') || h.params.get('cells')) ? await linkedMap(h) : null;
   if (linked) useCustomMap(linked);
   else {
+    if (h.preset === 'custom') flash('The link has no usable map: showing the maze.');
     await usePreset(h.preset && PRESETS[h.preset] ? h.preset : 'maze1', false);
-    if (h.edits) {
-      const cells = applyEdits(state.map.base, h.edits);
+    const ez = h.params.get('ez');
+    if (ez || h.edits) {
+      const n = state.map.base.length;
+      const cells = ez ? withEdits(state.map.base, await decompressCodes(ez, n)) : applyEdits(state.map.base, h.edits);
       if (cells) setAll(cells);
       else flash('The map edits in the link do not fit this map; ignored.');
     }

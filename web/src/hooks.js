@@ -41,6 +41,10 @@ function bench(n = 100, { edit = false } = {}) {
 export function exposeForTests(view) {
   window.playground = {
     state,
+    get warmupMs() {
+      return state.warmupMs;
+    },
+    view,
     get results() {
       return state.results;
     },

@@ -218,7 +218,8 @@ export async function usePreset(id, keepPoses = false) {
 
 /**
  * Switches to a loaded map; poses of its own are taken, else the current ones are kept if
- * they lie on it, else free spots near its corners are chosen.
+ * the robot fits there on it (inside, on free cells), else free spots near its corners are
+ * chosen.
  */
 export function useCustomMap(loaded) {
   state.preset = 'custom';
@@ -229,16 +230,47 @@ export function useCustomMap(loaded) {
     state.goal = loaded.goal;
     return;
   }
-  const inside = (p) => {
-    const x = (p.x - map.originX) / map.resolution;
-    const y = (p.y - map.originY) / map.resolution;
-    return x >= 0 && y >= 0 && x <= map.width && y <= map.height;
-  };
-  if (!inside(state.start) || !inside(state.goal)) {
-    const poses = defaultPoses(map, drawRadius());
+  const radius = drawRadius();
+  if (!poseFits(map, state.start, radius) || !poseFits(map, state.goal, radius)) {
+    const poses = defaultPoses(map, radius);
     state.start = poses.start;
     state.goal = poses.goal;
   }
+}
+
+/** The image cells' test: a robot of `radius` at cell (c, r) has only free cells around it. */
+function cellFits({ width, height, cells, resolution }, c, r, radius) {
+  const k = Math.ceil(radius / resolution) + 1;
+  for (let dr = -k; dr <= k; dr++) {
+    for (let dc = -k; dc <= k; dc++) {
+      const cc = c + dc;
+      const rr = r + dr;
+      if (cc < 0 || rr < 0 || cc >= width || rr >= height || cells[rr * width + cc] !== 0) return false;
+    }
+  }
+  return true;
+}
+
+/**
+ * Whether a robot disk of `radius` at `pose` lies on `map` and touches only free cells (each
+ * cell a square: the disk touches it when its centre is within `radius` of the square).
+ */
+export function poseFits(map, pose, radius) {
+  const { width, height, cells, resolution: res } = map;
+  // Image coordinates (px) of the centre; rows grow downwards.
+  const cx = (pose.x - map.originX) / res;
+  const cy = height - (pose.y - map.originY) / res;
+  const k = radius / res;
+  if (!(cx - k >= 0 && cy - k >= 0 && cx + k <= width && cy + k <= height)) return false;
+  for (let r = Math.floor(cy - k); r <= Math.floor(cy + k); r++) {
+    for (let c = Math.floor(cx - k); c <= Math.floor(cx + k); c++) {
+      if (c < 0 || r < 0 || c >= width || r >= height || cells[r * width + c] === 0) continue;
+      const dx = Math.max(c - cx, 0, cx - c - 1);
+      const dy = Math.max(r - cy, 0, cy - r - 1);
+      if (dx * dx + dy * dy < k * k) return false;
+    }
+  }
+  return true;
 }
 
 /**
@@ -246,18 +278,8 @@ export function useCustomMap(loaded) {
  * map without poses of its own (a convenience of the page: the planner may still reject them).
  */
 export function defaultPoses(map, radius) {
-  const { width, height, cells, resolution } = map;
-  const k = Math.ceil(radius / resolution) + 1;
-  const fits = (c, r) => {
-    for (let dr = -k; dr <= k; dr++) {
-      for (let dc = -k; dc <= k; dc++) {
-        const cc = c + dc;
-        const rr = r + dr;
-        if (cc < 0 || rr < 0 || cc >= width || rr >= height || cells[rr * width + cc] !== 0) return false;
-      }
-    }
-    return true;
-  };
+  const { width, height, resolution } = map;
+  const fits = (c, r) => cellFits(map, c, r, radius);
   const search = (fromBottomLeft) => {
     const n = width + height;
     for (let d = 0; d < n; d++) {

@@ -17,6 +17,10 @@ export const SERIES_COLOR = '#4f46e5';
 export const START_COLOR = '#16a34a';
 export const GOAL_COLOR = '#2563eb';
 export const VIOLATION_COLOR = '#ef4444';
+/** Turns in place at the ends: the pictures' TURN (render.rs; its test checks this line). */
+export const TURN_COLOR = '#e67800';
+/** The point of the selected plan's largest |κ| on the map and the chart. */
+export const PEAK_COLOR = '#7c3aed';
 
 /** Map cells by code: free, occupied, unknown. */
 export const CELL_RGB = [

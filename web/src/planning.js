@@ -1,6 +1,7 @@
 // Planning: runs the wasm planner on the state's query with the selected method (every method
 // when comparing), and derives once per plan the sample columns that drawing and charts read.
 
+import { curvaturePeak } from '../pkg/c2path_wasm.js';
 import { state } from './state.js';
 
 // Exactly Rust's f64::to_radians (x · (π / 180)), so poses match the CLI's bit for bit.
@@ -34,18 +35,45 @@ export function columns(plan) {
   return out;
 }
 
-/** Plans the current query into `state.results`. */
+/**
+ * Plans the query once, untimed, with each method of `list`, so that the first timed plan of
+ * the page does not include compiling the wasm code and building the map's obstacle structure
+ * (7–22 ms instead of 1–2 ms); keeps what it took in `state.warmupMs`.
+ */
+function warmUp(planner, s, g, list) {
+  const t0 = performance.now();
+  for (const method of list) {
+    try {
+      curvaturePeak(planner.plan(s, g, planOptions(method)).segments);
+    } catch {
+      // A warm-up plan that fails has still run the code.
+    }
+  }
+  state.warmupMs = performance.now() - t0;
+}
+
+/** The fields whose text the page rejected (state.invalid), as one error. */
+function invalidFields() {
+  const messages = Object.values(state.invalid);
+  return messages.length ? { kind: 'input', message: messages.join('; ') } : null;
+}
+
+/** Plans the current query into `state.results` (none while a field is rejected). */
 export function replan() {
   const { planner } = state.map;
   const list = state.compare ? state.methods : [state.method];
   const s = poseArray(state.start);
   const g = poseArray(state.goal);
+  const rejected = invalidFields();
+  if (!rejected && state.warmupMs === null) warmUp(planner, s, g, list);
   state.results = list.map((method) => {
     const primary = method === state.method;
+    if (rejected) return { method, primary, error: rejected, ms: 0 };
     const t0 = performance.now();
     try {
       const plan = planner.plan(s, g, planOptions(method));
-      return { method, primary, plan, columns: columns(plan), ms: performance.now() - t0 };
+      const ms = performance.now() - t0;
+      return { method, primary, plan, columns: columns(plan), peak: curvaturePeak(plan.segments), ms };
     } catch (error) {
       return { method, primary, error, ms: performance.now() - t0 };
     }

@@ -16,8 +16,13 @@ export const state = {
   method: '',
   compare: false,
   show: { ...DEFAULT_SHOW },
+  // The map tool: 'none' (markers only; a finger swipe scrolls), 'paint', 'erase', 'rect',
+  // 'rect-erase'. Touch screens start with 'none' (see init).
   tool: 'paint',
   brush: 3,
+  // The fields whose text the page rejected, by input id: the message naming the field.
+  // While any is rejected nothing is planned.
+  invalid: {},
   focus: 'start',
   // From the wasm module: its method names and `defaults()` (PlanOptions::default()).
   methods: [],
@@ -29,6 +34,8 @@ export const state = {
   // The latest plans: [{ method, primary, plan (the binding's PlanReport), columns, error, ms }].
   results: [],
   planCount: 0,
+  // How long the untimed warm-up plan before the first timed one took (ms; null before it).
+  warmupMs: null,
   // What the pointer is about to do (a rectangle or the brush outline), drawn over the map.
   preview: null,
 };
@@ -39,7 +46,11 @@ export function init(methods, defaults) {
   state.defaults = defaults;
   state.method = defaults.method;
   state.radius = defaults.robot_radius;
+  if (touchFirst()) state.tool = 'none';
 }
+
+/** Whether the main pointer is a finger (a phone or tablet): no tool draws by default. */
+export const touchFirst = () => matchMedia('(pointer: coarse)').matches || (navigator.maxTouchPoints > 0 && !matchMedia('(hover: hover)').matches);
 
 /** The robot radius to draw with: the setting, or the core's default while it is invalid. */
 export const drawRadius = () => (Number.isFinite(state.radius) && state.radius > 0 ? state.radius : state.defaults.robot_radius);

@@ -4,7 +4,8 @@
 // points) with the sample columns of planning.js.
 
 import { fitCanvas } from './chart.js';
-import { CELL_RGB, GOAL_COLOR, START_COLOR, VIOLATION_COLOR, colormap, methodColor } from './palette.js';
+import { fmt } from './dom.js';
+import { CELL_RGB, GOAL_COLOR, PEAK_COLOR, START_COLOR, TURN_COLOR, VIOLATION_COLOR, colormap, methodColor } from './palette.js';
 
 /**
  * The image window `{ c0, r0, w, h }` shown of a map: the bounding box of its known (free or
@@ -70,8 +71,8 @@ export class MapView {
    * Fits the map into the canvas, below `insets.top` and above `insets.bottom` CSS px (room
    * for the overlays); call before drawing and after a resize.
    */
-  layout(insets = { top: 8, bottom: 8 }) {
-    const { ctx, w, h } = fitCanvas(this.canvas);
+  layout(insets = { top: 8, bottom: 8 }, size = undefined) {
+    const { ctx, w, h } = fitCanvas(this.canvas, size);
     this.ctx = ctx;
     this.w = w;
     this.h = h;
@@ -133,12 +134,20 @@ export class MapView {
     return null;
   }
 
+  /** The screen rectangle { x, y, w, h } (CSS px) of the map window. */
+  get windowRect() {
+    const { c0, r0, w, h } = this.window;
+    return { x: this.ox + c0 * this.scale, y: this.oy + r0 * this.scale, w: w * this.scale, h: h * this.scale };
+  }
+
   /**
-   * Draws everything. `scene` = { results: [{ method, plan, columns, primary }], poses, radius,
-   * show, kScale, preview: { kind: 'rect'|'brush', … } | null, focus: 'start'|'goal'|null }.
+   * Draws everything. `scene` = { results: [{ method, plan, columns, primary, peak }], poses,
+   * radius, show, kScale, compare (every path in its method's colour, else the selected one by
+   * |κ|), preview: { kind: 'rect'|'brush', … } | null, focus: 'start'|'goal'|null, blocked,
+   * insets, size (draw off the page at { w, h, dpr }) }.
    */
   render(scene) {
-    this.layout(scene.insets);
+    this.layout(scene.insets, scene.size);
     const { ctx, map } = this;
     ctx.clearRect(0, 0, this.w, this.h);
     if (!map) return;
@@ -152,13 +161,87 @@ export class MapView {
 
     const ok = scene.results.filter((r) => r.plan);
     const primary = ok.find((r) => r.primary);
-    // Other methods first, the primary on top.
-    for (const r of ok) if (!r.primary) this.drawPlain(r, methodColor(r.method), scene);
-    if (primary) this.drawPrimary(primary, scene);
+    // The robot disks of the markers go under the paths, translucent: a hairpin at an end
+    // stays visible.
+    this.drawMarkerBody(scene.poses.start, scene.radius, START_COLOR, scene.blocked === 'start');
+    this.drawMarkerBody(scene.poses.goal, scene.radius, GOAL_COLOR, scene.blocked === 'goal');
+    if (scene.compare) {
+      // Every path in its legend colour, the first drawn widest, so that where they coincide
+      // each still shows as a band round the next (raw under the others is not hidden).
+      const n = ok.length;
+      ok.forEach((r, i) => this.drawPlain(r, methodColor(r.method), scene, 2.5 + 3.5 * (n - 1 - i), r.primary, i === 0));
+    } else if (primary) this.drawPrimary(primary, scene);
     this.drawPreview(scene.preview);
     this.drawScaleBar();
-    this.drawMarker(scene.poses.start, scene.radius, START_COLOR, 'S', scene.focus === 'start', scene.blocked === 'start');
-    this.drawMarker(scene.poses.goal, scene.radius, GOAL_COLOR, 'G', scene.focus === 'goal', scene.blocked === 'goal');
+    if (primary) for (const t of primary.plan.turns) this.drawTurn(t, t.at === 'start' ? scene.poses.start : scene.poses.goal, scene.radius);
+    this.drawMarker(scene.poses.start, scene.radius, START_COLOR, 'S', scene.focus === 'start');
+    this.drawMarker(scene.poses.goal, scene.radius, GOAL_COLOR, 'G', scene.focus === 'goal');
+    if (primary?.peak) this.drawPeak(primary.peak);
+  }
+
+  /** A turn in place { from, to } (rad) at `pose`: an arc round it with an arrow and its angle. */
+  drawTurn(turn, pose, radius) {
+    const { ctx } = this;
+    const [cx, cy] = this.toScreen(pose.x, pose.y);
+    const d = turn.to - turn.from;
+    const sweep = Math.atan2(Math.sin(d), Math.cos(d));
+    const rad = Math.max(1.6 * radius * this.pxPerM, 16);
+    // Screen angles run clockwise (y down): a world angle a is −a on screen.
+    ctx.strokeStyle = TURN_COLOR;
+    ctx.fillStyle = TURN_COLOR;
+    ctx.lineWidth = 2.5;
+    ctx.beginPath();
+    ctx.arc(cx, cy, rad, -turn.from, -(turn.from + sweep), sweep > 0);
+    ctx.stroke();
+    const end = turn.from + sweep;
+    const [ex, ey] = [cx + rad * Math.cos(end), cy - rad * Math.sin(end)];
+    // The arrowhead along the turn.
+    const sg = Math.sign(sweep) || 1;
+    const [tx, ty] = [-Math.sin(end) * sg, -Math.cos(end) * sg];
+    const [nx, ny] = [-ty, tx];
+    ctx.beginPath();
+    ctx.moveTo(ex + tx * 4, ey + ty * 4);
+    ctx.lineTo(ex - tx * 7 + nx * 4.5, ey - ty * 7 + ny * 4.5);
+    ctx.lineTo(ex - tx * 7 - nx * 4.5, ey - ty * 7 - ny * 4.5);
+    ctx.closePath();
+    ctx.fill();
+    const mid = turn.from + sweep / 2;
+    const label = `turn ${Math.round((sweep * 180) / Math.PI)}°`;
+    ctx.font = 'bold 11px system-ui, sans-serif';
+    ctx.textAlign = 'center';
+    ctx.textBaseline = 'middle';
+    const [lx, ly] = [cx + (rad + 16) * Math.cos(mid), cy - (rad + 16) * Math.sin(mid)];
+    const tw = ctx.measureText(label).width;
+    ctx.fillStyle = 'rgba(255,255,255,0.85)';
+    ctx.fillRect(lx - tw / 2 - 3, ly - 7, tw + 6, 14);
+    ctx.fillStyle = TURN_COLOR;
+    ctx.fillText(label, lx, ly);
+  }
+
+  /** The point of the largest |κ|: a ring and its value. */
+  drawPeak(peak) {
+    const { ctx } = this;
+    const [px, py] = this.toScreen(peak.x, peak.y);
+    ctx.strokeStyle = '#fff';
+    ctx.lineWidth = 4;
+    ctx.beginPath();
+    ctx.arc(px, py, 7, 0, 2 * Math.PI);
+    ctx.stroke();
+    ctx.strokeStyle = PEAK_COLOR;
+    ctx.lineWidth = 2;
+    ctx.stroke();
+    const label = `max |κ| ${fmt(peak.value, 1)}`;
+    ctx.font = '11px system-ui, sans-serif';
+    const tw = ctx.measureText(label).width;
+    // Beside the ring, inside the canvas.
+    const lx = px + 10 + tw + 4 <= this.w ? px + 10 : px - 10 - tw;
+    const ly = Math.max(8, py - 12);
+    ctx.fillStyle = 'rgba(255,255,255,0.85)';
+    ctx.fillRect(lx - 2, ly - 7, tw + 4, 14);
+    ctx.fillStyle = PEAK_COLOR;
+    ctx.textAlign = 'left';
+    ctx.textBaseline = 'middle';
+    ctx.fillText(label, lx, ly);
   }
 
   polyline(xs, ys, from = 0, to = xs.length) {
@@ -288,18 +371,25 @@ export class MapView {
     ctx.lineCap = 'butt';
   }
 
-  drawPlain(r, color, scene) {
+  /**
+   * A path in one colour, `width` px wide, on a white outline if `halo`; the selected one
+   * (`primary`) with its overlays.
+   */
+  drawPlain(r, color, scene, width = 2.25, primary = false, halo = true) {
     const { ctx } = this;
-    this.drawOverlays(r, { ...scene, show: { ...scene.show, waypoints: false, polygon: false, disks: false } }, color);
+    const show = primary ? scene.show : { ...scene.show, waypoints: false, polygon: false, disks: false };
+    this.drawOverlays(r, { ...scene, show }, color);
     const { x, y } = r.columns;
-    this.drawViolations(r, 8);
+    this.drawViolations(r, width + 6);
     ctx.lineJoin = 'round';
     this.polyline(x, y);
-    ctx.strokeStyle = 'rgba(255,255,255,0.9)';
-    ctx.lineWidth = 4;
-    ctx.stroke();
+    if (halo) {
+      ctx.strokeStyle = 'rgba(255,255,255,0.9)';
+      ctx.lineWidth = width + 2;
+      ctx.stroke();
+    }
     ctx.strokeStyle = color;
-    ctx.lineWidth = 2.25;
+    ctx.lineWidth = width;
     ctx.stroke();
     if (scene.show.anchors) this.drawAnchors(r.plan, color);
   }
@@ -387,19 +477,36 @@ export class MapView {
     ctx.fillText(`${m} m`, x0 + len / 2, y0 - 3);
   }
 
-  drawMarker(pose, radius, color, label, focused, blocked) {
+  /** The robot disk of a marker, translucent (red when that end is blocked). */
+  drawMarkerBody(pose, radius, color, blocked) {
+    const { ctx } = this;
+    const [cx, cy] = this.toScreen(pose.x, pose.y);
+    const r = Math.max(radius * this.pxPerM, 7);
+    ctx.beginPath();
+    ctx.arc(cx, cy, r, 0, 2 * Math.PI);
+    ctx.fillStyle = blocked ? VIOLATION_COLOR : color;
+    ctx.globalAlpha = 0.55;
+    ctx.fill();
+    ctx.globalAlpha = 1;
+    ctx.strokeStyle = blocked ? VIOLATION_COLOR : color;
+    ctx.lineWidth = 2;
+    ctx.stroke();
+  }
+
+  /** A marker's heading arrow, its handle, its letter and the focus ring (over the paths). */
+  drawMarker(pose, radius, color, label, focused) {
     const { ctx } = this;
     const [cx, cy] = this.toScreen(pose.x, pose.y);
     const [hx, hy] = this.handleOf(pose, radius);
     const r = Math.max(radius * this.pxPerM, 7);
-    // Arrow.
+    // Arrow, from the disk's rim (the disk's inside stays clear for the path).
+    const a = Math.atan2(hy - cy, hx - cx);
     ctx.strokeStyle = color;
     ctx.lineWidth = 2.5;
     ctx.beginPath();
-    ctx.moveTo(cx, cy);
+    ctx.moveTo(cx + r * Math.cos(a), cy + r * Math.sin(a));
     ctx.lineTo(hx, hy);
     ctx.stroke();
-    const a = Math.atan2(hy - cy, hx - cx);
     ctx.fillStyle = color;
     ctx.beginPath();
     ctx.moveTo(hx + 3 * Math.cos(a), hy + 3 * Math.sin(a));
@@ -414,7 +521,6 @@ export class MapView {
     ctx.fill();
     ctx.lineWidth = 2;
     ctx.stroke();
-    // Body: the robot disk.
     if (focused) {
       ctx.beginPath();
       ctx.arc(cx, cy, r + 5, 0, 2 * Math.PI);
@@ -424,19 +530,16 @@ export class MapView {
       ctx.stroke();
       ctx.setLineDash([]);
     }
-    ctx.beginPath();
-    ctx.arc(cx, cy, r, 0, 2 * Math.PI);
-    ctx.fillStyle = blocked ? VIOLATION_COLOR : color;
-    ctx.globalAlpha = 0.9;
-    ctx.fill();
-    ctx.globalAlpha = 1;
-    ctx.strokeStyle = '#fff';
-    ctx.lineWidth = 2;
-    ctx.stroke();
-    ctx.fillStyle = '#fff';
-    ctx.font = `bold ${Math.max(9, Math.min(14, r))}px system-ui, sans-serif`;
+    // The letter beside the disk (behind the heading), not over the path in it.
+    const size = Math.max(10, Math.min(14, r));
+    const [lx, ly] = [cx - (r + size * 0.7) * Math.cos(a), cy - (r + size * 0.7) * Math.sin(a)];
+    ctx.font = `bold ${size}px system-ui, sans-serif`;
     ctx.textAlign = 'center';
     ctx.textBaseline = 'middle';
-    ctx.fillText(label, cx, cy + 0.5);
+    ctx.lineWidth = 3;
+    ctx.strokeStyle = '#fff';
+    ctx.strokeText(label, lx, ly + 0.5);
+    ctx.fillStyle = color;
+    ctx.fillText(label, lx, ly + 0.5);
   }
 }
