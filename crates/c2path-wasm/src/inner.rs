@@ -484,10 +484,12 @@ mod tests {
             .unwrap();
         let p = curvature_peak(&plan.spline).unwrap();
         assert_eq!(p.value, plan.max_abs_curvature);
-        assert_eq!(
-            p.curvature.abs(),
-            p.value,
-            "κ(u) there is the maximum itself"
+        // κ(u) there is the maximum: the core's bound is at most ~1e-15 relative above it.
+        assert!(
+            p.curvature.abs() <= p.value && p.curvature.abs() >= p.value * (1.0 - 1e-12),
+            "κ(u) = {} vs max {}",
+            p.curvature,
+            p.value
         );
         assert!((0.0..=plan.length + 1e-9).contains(&p.s), "s = {}", p.s);
         // The samples pass through the peak's position at its arc length (to the sample
