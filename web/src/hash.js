@@ -1,7 +1,7 @@
 // The page's state in the URL hash, so that a link reproduces the view: the codec, and
 // writing the hash after a change and applying one (on load and on `hashchange`).
 //
-//   #map=maze1&s=0.55,7.925,0&g=9.5,0.575,-90&r=0.2&h=&c=&m=reproduce&cmp=0&show=w&edits=…
+//   #map=maze1&s=0.55,7.925,0&g=9.5,0.575,-90&r=0.2&h=&c=&m=reproduce&cmp=0&show=w&ez=…
 //
 // `ez` is the map's difference from its preset and `z` a loaded map whole (with `size`, `res`,
 // `o`): the cells bit-packed (two bits each), deflated (CompressionStream) and base64url

@@ -5,6 +5,8 @@ import { createServer } from 'node:http';
 import { readFile, stat } from 'node:fs/promises';
 import { extname, join, normalize, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import assert from 'node:assert/strict';
+import { after, before } from 'node:test';
 import { chromium } from 'playwright-core';
 
 export const WEB = resolve(fileURLToPath(new URL('..', import.meta.url)));
@@ -91,4 +93,65 @@ export const planCount = (page) => page.evaluate(() => Number(document.body.data
 export async function statValue(page, id) {
   const v = await page.getAttribute(`[data-testid="${id}"]`, 'data-value');
   return v === null ? NaN : Number(v);
+}
+
+/** Runs `action`, then waits for the re-plan it causes and the frame that draws it. */
+export async function replanned(page, action) {
+  const n = await planCount(page);
+  await action();
+  await nextPlan(page, n);
+  await page.evaluate(() => new Promise(requestAnimationFrame));
+}
+
+/** A binary PGM (P5) of `width` × `height` with luma `f(col, row)` (0 black … 255 white). */
+export function pgm(width, height, f) {
+  const header = Buffer.from(`P5\n${width} ${height}\n255\n`, 'ascii');
+  const body = Buffer.alloc(width * height);
+  for (let r = 0; r < height; r++) for (let c = 0; c < width; c++) body[r * width + c] = f(c, r);
+  return Buffer.concat([header, body]);
+}
+
+/** Sends a touch sequence through CDP: `points` is a list of frames, each [[x, y], …]. */
+export async function touchPath(page, frames) {
+  const cdp = await page.context().newCDPSession(page);
+  const pts = (f) => f.map(([x, y], id) => ({ x, y, id }));
+  await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: pts(frames[0]) });
+  for (const f of frames.slice(1)) await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: pts(f) });
+  await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
+  await cdp.detach();
+}
+
+/** A checksum of the map's cells (FNV-1a), to compare maps across pages. */
+export const cellsHash = (page) =>
+  page.evaluate(() => {
+    let h = 2166136261;
+    for (const v of window.playground.map.cells) h = Math.imul(h ^ v, 16777619) >>> 0;
+    return h;
+  });
+
+/**
+ * Serves web/ and launches Chromium for the file's tests (before / after hooks); returns
+ * `withPage(hash, body, options)`: opens the page (optionally with a hash), runs
+ * `body(page, context)`, then checks the console was clean.
+ */
+export function browserSuite() {
+  let server;
+  let browser;
+  before(async () => {
+    server = await serve();
+    browser = await launch();
+  });
+  after(async () => {
+    await browser?.close();
+    await server?.close();
+  });
+  return async function withPage(hash, body, options) {
+    const { page, context, errors } = await openPage(browser, server.url + (hash || ''), options);
+    try {
+      await body(page, context);
+      assert.deepEqual(errors, [], 'console errors');
+    } finally {
+      await context.close();
+    }
+  };
 }

@@ -2,7 +2,7 @@
 // /usr/bin/chromium). They build nothing: run web/build.sh first. Every test fails on any
 // console error or uncaught exception of the page.
 
-import { after, before, describe, test } from 'node:test';
+import { describe, test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFile } from 'node:child_process';
 import { readFileSync, statSync } from 'node:fs';
@@ -10,33 +10,11 @@ import { join } from 'node:path';
 import { promisify } from 'node:util';
 import { loadavg } from 'node:os';
 import { gzipSync } from 'node:zlib';
-import { ROOT, WEB, launch, nextPlan, openPage, planCount, serve, statValue } from './helpers.mjs';
+import { ROOT, WEB, browserSuite, replanned, statValue } from './helpers.mjs';
 
 const run = promisify(execFile);
 
-let server;
-let browser;
-
-before(async () => {
-  server = await serve();
-  browser = await launch();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
-
-/** Opens the page (optionally with a hash), runs `body`, then checks the console was clean. */
-async function withPage(hash, body, options) {
-  const { page, context, errors } = await openPage(browser, server.url + (hash || ''), options);
-  try {
-    await body(page);
-    assert.deepEqual(errors, [], 'console errors');
-  } finally {
-    await context.close();
-  }
-}
+const withPage = browserSuite();
 
 const stats = (page) =>
   page.evaluate(() => ({
@@ -46,15 +24,6 @@ const stats = (page) =>
     ms: Number(document.querySelector('[data-testid="stat-time-ms"]').dataset.value ?? NaN),
     error: document.querySelector('[data-testid="error"]').hidden ? '' : document.querySelector('[data-testid="error"]').textContent,
   }));
-
-/** Runs `action`, then waits for the re-plan it causes. */
-async function replanned(page, action) {
-  const n = await planCount(page);
-  await action();
-  await nextPlan(page, n);
-  // The draw happens in the same animation frame; give the layout a tick.
-  await page.evaluate(() => new Promise(requestAnimationFrame));
-}
 
 /** Screen position (page px) of the primary plan's sample at fraction `f` of its length. */
 const pathPoint = (page, f) =>
@@ -134,7 +103,7 @@ describe('playground', () => {
       }
       assert.equal(painted.error, '', 'a corridor with a way round');
       assert.ok(Math.abs(painted.length - before.length) > 1e-6, `length ${before.length} → ${painted.length}`);
-      await page.waitForFunction(() => location.hash.includes('edits='));
+      await page.waitForFunction(() => /[#&]ez=/.test(location.hash));
 
       // Drag the start disk 0.4 m east along its corridor.
       const start = await page.evaluate(() => window.playground.state.start);
@@ -219,12 +188,17 @@ describe('playground', () => {
     });
   });
 
-  test('bad inputs are errors with the core message, never a crash', async () => {
+  test('bad inputs are errors naming the field (the page\'s limits) or the core\'s message, never a crash', async () => {
     await withPage('', async (page) => {
+      const good = await stats(page);
+      // Empty is the core's default radius (the placeholder).
       await replanned(page, () => page.fill('#radius', ''));
-      assert.match((await stats(page)).error, /robot radius must be a finite number, got NaN/);
+      assert.equal((await stats(page)).length, good.length);
       await replanned(page, () => page.fill('#radius', '-1'));
-      assert.match((await stats(page)).error, /robot radius = -1 is out of range/);
+      assert.equal((await stats(page)).error, 'Robot radius r: -1 is below its minimum 0.01 m');
+      // Within the page's limits, the core decides: a 3 m robot does not fit at the start.
+      await replanned(page, () => page.fill('#radius', '3'));
+      assert.match((await stats(page)).error, /start/);
       await replanned(page, () => page.fill('#radius', '0.2'));
       assert.equal((await stats(page)).error, '');
       // Straight at the binding: each call throws a JS Error with the core's message.
@@ -374,7 +348,7 @@ describe('playground', () => {
         await page.mouse.down();
         await page.mouse.up();
       });
-      await page.waitForFunction(() => location.hash.includes('edits='));
+      await page.waitForFunction(() => /[#&]ez=/.test(location.hash));
       await page.waitForTimeout(300); // the hash is written 200 ms after the last change
       hash = await page.evaluate(() => location.hash);
       want = await stats(page);
