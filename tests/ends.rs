@@ -237,9 +237,21 @@ fn a_coarse_lattice_retries_finer_cells() {
             .ends_with("; a finer cell size (e.g. 0.175) may find one"),
         "{e}"
     );
-    // The safe method searches one cell per pixel anyway.
-    let safe = planner
-        .plan(start, goal, &PlanOptions::default().with_robot_radius(0.35))
-        .unwrap();
-    assert!(safe.clearance.certified);
+    // The safe method searches one cell per pixel anyway; with the coarse cell set, its
+    // error suggests the finer one too.
+    let safe = PlanOptions::default().with_robot_radius(0.35);
+    assert!(
+        planner
+            .plan(start, goal, &safe)
+            .unwrap()
+            .clearance
+            .certified
+    );
+    let e = planner
+        .plan(start, goal, &safe.with_cell_size(0.35))
+        .unwrap_err();
+    assert!(
+        matches!(e, Error::NoPath { finer: Some(f), .. } if f == 0.175),
+        "{e:?}"
+    );
 }

@@ -514,10 +514,21 @@ fn taut_search(
     // beyond LATTICE_DETOUR another; in between, the routes pulled taut at r decide.
     let shortest = found.iter().map(|f| f.1.cost).fold(f64::INFINITY, f64::min);
     let Some(k) = found.iter().position(|f| f.1.cost == shortest) else {
-        return Err(last.unwrap_or(Error::NoPath {
-            expanded: 0,
-            finer: None,
-        }));
+        // With a cell size the caller set (coarser than a pixel), a finer one may pass.
+        let finest = grid.resolution();
+        return Err(match last {
+            Some(Error::NoPath { expanded, .. })
+                if options.cell_size_set().is_some() && cell > finest =>
+            {
+                let finer = Some((cell / 2.0).max(finest));
+                Error::NoPath { expanded, finer }
+            }
+            Some(e) => e,
+            None => Error::NoPath {
+                expanded: 0,
+                finer: None,
+            },
+        });
     };
     let taut_length = |f: &(Arc<SearchLattice>, LatticePath, f64)| {
         let w = f.1.waypoints(a, b, f.0.cell_size());
