@@ -120,3 +120,77 @@ pub fn sampled_max_abs_curvature(seg: &CubicBezier, accuracy: f64) -> f64 {
     }
     best
 }
+
+/// Issue 16's class of queries where the safe method reported "bad anchors": a big robot
+/// (r = 0.7 m) on a coarse map (0.2 m per pixel, 48 × 36 pixels: walls on the border, up to
+/// 5 random blocks, and a wall across with a door as wide as the robot or 0.2 m more) with
+/// a fine cell size (0.1 m), start and goal on either side of the wall within r/4 of a wall
+/// (their disks clear the obstacles by at least r and less than 1.25 r), random headings.
+///
+/// Returns the map, the options (method safe, the given front end) and the poses, or `None`
+/// when no such pose was found in a few hundred tries (a map with no room near its walls).
+/// The same seed gives the same query.
+pub fn near_wall_query(seed: u64) -> Option<(c2path::Planner, Pose, Pose)> {
+    const W: usize = 48;
+    const H: usize = 36;
+    const RES: f64 = 0.2;
+    let r = NEAR_WALL_RADIUS;
+    let mut rng = fastrand::Rng::with_seed(seed);
+    let mut blocked = vec![false; W * H];
+    for ix in 0..W {
+        blocked[ix] = true;
+        blocked[(H - 1) * W + ix] = true;
+    }
+    for iy in 0..H {
+        blocked[iy * W] = true;
+        blocked[iy * W + W - 1] = true;
+    }
+    for _ in 0..rng.usize(0..=5) {
+        let (w, h) = (rng.usize(1..=8), rng.usize(1..=8));
+        let (x0, y0) = (rng.usize(0..W - w), rng.usize(0..H - h));
+        for iy in y0..y0 + h {
+            for ix in x0..x0 + w {
+                blocked[iy * W + ix] = true;
+            }
+        }
+    }
+    // A wall across the map with a door 7 or 8 px (1.4 or 1.6 m) wide: as wide as the robot
+    // or 0.2 m more, so that the lattices with a margin find no way through and the safe
+    // method falls back to the plain lattice, its waypoints pushed from the walls.
+    let (x0, thick) = (rng.usize(16..W - 16), rng.usize(1..=3));
+    let door = rng.usize(7..=8);
+    let y0 = rng.usize(1..H - 1 - door);
+    for iy in 1..H - 1 {
+        if !(y0..y0 + door).contains(&iy) {
+            for ix in x0..x0 + thick {
+                blocked[iy * W + ix] = true;
+            }
+        }
+    }
+    let grid = OccupancyGrid::from_blocked(W, H, RES, Point2::origin(), blocked).ok()?;
+    let planner = c2path::Planner::new(grid);
+    let mut pose = || {
+        for _ in 0..400 {
+            let p = Point2::new(rng.f64() * W as f64 * RES, rng.f64() * H as f64 * RES);
+            let d = planner.obstacles().distance(p);
+            if (r..1.25 * r).contains(&d) {
+                let heading = (rng.f64() * 2.0 - 1.0) * std::f64::consts::PI;
+                return Some(Pose::new(p.x, p.y, heading));
+            }
+        }
+        None
+    };
+    let (start, goal) = (pose()?, pose()?);
+    // The ends on either side of the wall.
+    let side = |p: &Pose| p.position.x < x0 as f64 * RES;
+    if side(&start) == side(&goal) {
+        return None;
+    }
+    Some((planner, start, goal))
+}
+
+/// The robot radius of [`near_wall_query`] (m).
+pub const NEAR_WALL_RADIUS: f64 = 0.7;
+
+/// The cell size of [`near_wall_query`] (m): half a map pixel.
+pub const NEAR_WALL_CELL: f64 = 0.1;

@@ -20,4 +20,5 @@ pub(crate) use sample::check_samples;
 #[cfg(test)]
 pub(crate) use sample::samples_from;
 pub use sample::{MAX_SAMPLE_TURN, MAX_SAMPLES, Sample, sample, turning_rate};
+pub(crate) use spline::distinct;
 pub use spline::{DUPLICATE_TOLERANCE, MAX_ANCHORS, MAX_COORDINATE, Spline, heading_vector};

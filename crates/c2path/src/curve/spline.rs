@@ -18,6 +18,24 @@ use crate::error::{Error, Result, finite};
 /// Anchors closer than this (in metres) count as the same point.
 pub const DUPLICATE_TOLERANCE: f64 = 1e-9;
 
+/// `points` without the ones within [`DUPLICATE_TOLERANCE`] of the point kept before them,
+/// which [`Spline::fit`] would refuse as coinciding anchors; the first and the last point
+/// are kept exactly (an interior point that coincides with the last goes instead).
+pub(crate) fn distinct(points: &[Point2<f64>]) -> Vec<Point2<f64>> {
+    let mut out: Vec<Point2<f64>> = Vec::with_capacity(points.len());
+    for &p in points {
+        match out.last() {
+            Some(&q) if (p - q).norm() <= DUPLICATE_TOLERANCE => {}
+            _ => out.push(p),
+        }
+    }
+    let n = out.len();
+    if let (true, Some(&last)) = (n > 1, points.last()) {
+        out[n - 1] = last;
+    }
+    out
+}
+
 /// The largest number of anchors the fit accepts (10⁶): beyond any real path (800 km at the
 /// paper's h = 0.8 m; every lattice path of a 4096² map at the paper's c = r), small enough
 /// that a plan stays under about 1.2 GB and 13 s (release build; at the former 10⁷ it needed

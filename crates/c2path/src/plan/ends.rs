@@ -13,7 +13,7 @@ use nalgebra::{Point2, Vector2};
 use super::options::PlanOptions;
 use super::taut;
 use crate::curve::{
-    ArcLengthTable, CubicBezier, Sample, Spline, heading_vector, sample, turning_rate,
+    ArcLengthTable, CubicBezier, Sample, Spline, distinct, heading_vector, sample, turning_rate,
 };
 use crate::error::{End, Result};
 use crate::profile::{ProfileOptions, speed_profile};
@@ -240,7 +240,7 @@ pub(super) fn faster_to_turn(
         let as_asked = speed_profile(&ends, &flying)?.travel_time;
         let anchors = taut::resample(&taut::prefix(&pts, stretch), spacing, 64);
         let far = leg_heading(&anchors[anchors.len() - 2..], true, f64::INFINITY);
-        let turned = Spline::fit(&anchors, leg, far)?;
+        let turned = Spline::fit(&distinct(&anchors), leg, far)?;
         let table = ArcLengthTable::new(&turned, accuracy)?;
         let step = (table.total_length() / 64.0).min(0.01);
         let driven = speed_profile(&sample(&turned, &table, step)?, &flying)?.travel_time;

@@ -37,7 +37,7 @@ use super::planner::Planner;
 use super::report::SearchStats;
 use super::taut;
 use crate::clearance::{ClearanceOptions, ClearanceReport, Obstacles};
-use crate::curve::{ArcLengthTable, DUPLICATE_TOLERANCE, MAX_ANCHORS, Spline};
+use crate::curve::{ArcLengthTable, DUPLICATE_TOLERANCE, MAX_ANCHORS, Spline, distinct};
 use crate::error::Error;
 use crate::error::{Result, positive};
 use crate::resample::anchor_gaps;
@@ -126,6 +126,12 @@ pub fn push_from_walls(
     let mut moved = 0;
     for i in 1..n - 1 {
         let mut p = waypoints[i];
+        // Neighbours stay apart: a move may not take the waypoint within half its distance
+        // to either neighbour. Both neighbours of a waypoint in a corner are pushed towards
+        // the same point of the passage; unguarded, the second landed on the first and the
+        // fit refused the pair ("anchors coincide", issue 16).
+        let (prev, next) = (waypoints[i - 1], waypoints[i + 1]);
+        let keep = 0.5 * (p - prev).norm().min((next - p).norm());
         for _ in 0..8 {
             let d = obstacles.distance(p);
             if d >= r + target {
@@ -141,8 +147,10 @@ pub fn push_from_walls(
             }
             let q = p + g.normalize() * (r + target - d).min(target);
             if obstacles.distance(q) <= d
-                || !clear(waypoints[i - 1], q)
-                || !clear(q, waypoints[i + 1])
+                || (q - prev).norm() < keep
+                || (next - q).norm() < keep
+                || !clear(prev, q)
+                || !clear(q, next)
             {
                 break;
             }
@@ -218,13 +226,26 @@ pub fn safe_smooth(
     let r = options.robot_radius();
     let front_end = options.front_end();
     let delta = options.safety_margin();
-    let (lattice, path, margin) = match front_end {
-        FrontEnd::Taut => taut_search(planner, start, goal, options, &[delta, delta / 4.0, 0.0])?,
-        FrontEnd::Lattice => search_with_margin(planner, start, goal, options)?,
-    };
-    let algorithm = match front_end {
-        FrontEnd::Taut => SearchAlgorithm::Jps,
-        FrontEnd::Lattice => options.search(),
+    let (lattice, path, margin, algorithm) = match front_end {
+        FrontEnd::Taut => {
+            match taut_search(planner, start, goal, options, &[delta, delta / 4.0, 0.0]) {
+                Ok((lattice, path, margin)) => (lattice, path, margin, SearchAlgorithm::Jps),
+                // The pixel lattice's window (⌈2r / pixel⌉ pixels) can be wider than the
+                // paper's (⌈2r / c⌉ cells of c): then the paper's lattice may connect poses
+                // that the pixel lattice does not, and safe plans wherever raw does.
+                Err(Error::NoPath { .. } | Error::Blocked { .. })
+                    if paper_window_is_narrower(planner, options) =>
+                {
+                    let (lattice, path) = planner.paper_path(start, goal, options)?;
+                    (lattice, path, 0.0, options.search())
+                }
+                Err(e) => return Err(e),
+            }
+        }
+        FrontEnd::Lattice => {
+            let (lattice, path, margin) = search_with_margin(planner, start, goal, options)?;
+            (lattice, path, margin, options.search())
+        }
     };
     let mut waypoints = path.waypoints(start.position, goal.position, lattice.cell_size());
     // Without the full margin the lattice path may touch walls in narrow passages: recentre
@@ -239,9 +260,10 @@ pub fn safe_smooth(
     } else {
         0
     };
-    // A push may bring a waypoint within rounding of its neighbour: the curve refines the
-    // polyline, which the duplicate does not change, and the fit would refuse it.
-    waypoints.dedup_by(|b, a| (*b - *a).norm() <= DUPLICATE_TOLERANCE);
+    // The push keeps neighbours apart; a waypoint within rounding of its neighbour (a lattice
+    // end snapped onto the start) would still be refused by the fit, and the polyline the
+    // curve refines does not need it.
+    let waypoints = distinct(&waypoints);
     let smooth = |widen: f64, known: f64, waypoints: &[Point2<f64>]| {
         Smoothing {
             planner,
@@ -435,6 +457,26 @@ fn search_with_margin(
     Ok((plain, plain_path, 0.0))
 }
 
+/// The taut front end's cell size: one map pixel, or the least whole number of pixels per
+/// cell within the lattice size limit; or the cell size the caller set.
+fn taut_cell(planner: &Planner, options: &PlanOptions) -> f64 {
+    let grid = planner.grid();
+    let cells = grid.width() as f64 * grid.height() as f64;
+    let per_cell = (cells / MAX_LATTICE_CELLS as f64).sqrt().ceil().max(1.0);
+    options
+        .cell_size_set()
+        .unwrap_or(grid.resolution() * per_cell)
+}
+
+/// True if the paper's lattice (cell size c) has a narrower window than the taut front
+/// end's lattice of map pixels, so that it may connect poses that one does not (an
+/// unreachable goal is otherwise not searched again).
+fn paper_window_is_narrower(planner: &Planner, options: &PlanOptions) -> bool {
+    let r = options.robot_radius();
+    let window = |cell: f64| (2.0 * r / cell).ceil() * cell;
+    window(options.cell_size()) < window(taut_cell(planner, options))
+}
+
 /// The taut front end's search: Jump Point Search on the window lattice of one cell per map
 /// pixel (coarser only where that lattice would exceed its size limit, or the cell size set
 /// in the options), inflated by the safety margin δ, then δ/4, then not at all.
@@ -447,14 +489,7 @@ fn taut_search(
 ) -> Result<(Arc<SearchLattice>, LatticePath, f64)> {
     let (a, b) = (start.position, goal.position);
     let r = options.robot_radius();
-    let grid = planner.grid();
-    let cells = grid.width() as f64 * grid.height() as f64;
-    // One cell per pixel, or the least whole number of pixels per cell within the limit; or
-    // the cell size the caller set.
-    let per_cell = (cells / MAX_LATTICE_CELLS as f64).sqrt().ceil().max(1.0);
-    let cell = options
-        .cell_size_set()
-        .unwrap_or(grid.resolution() * per_cell);
+    let cell = taut_cell(planner, options);
     let mut last = None;
     for (k, &margin) in margins.iter().enumerate() {
         if k > 0 && margin == margins[k - 1] {
@@ -511,6 +546,9 @@ fn refine(
 ) -> Result<(Spline, ClearanceReport, SafeReport)> {
     positive("spacing", input.spacing)?;
     positive("robot radius", input.robot_radius)?;
+    // Every curve below is fitted through points of this polyline (the reproduce curve
+    // through its vertices): without coinciding vertices, no fit refuses its anchors.
+    let waypoints = &distinct(waypoints);
     let (hs, hg, r) = (input.start_heading, input.goal_heading, input.robot_radius);
     let check = |s: &Spline| input.obstacles.check_spline(s, r, input.clearance);
     let n = waypoints.len() - 1;
