@@ -172,12 +172,19 @@ struct Anchor {
     p: Point2<f64>,
 }
 
-/// The point of the waypoint polyline at parameter `t ∈ [0, n]`.
+/// The point of the waypoint polyline at parameter `t ∈ [0, n]` (a vertex exactly at whole
+/// `t`).
 fn polyline_at(w: &[Point2<f64>], t: f64) -> Point2<f64> {
     let n = w.len() - 1;
     let t = t.clamp(0.0, n as f64);
     let v = (t.floor() as usize).min(n.saturating_sub(1));
-    w[v] + (w[v + 1] - w[v]) * (t - v as f64)
+    let u = t - v as f64;
+    // The vertex itself at u = 1: `a + (b − a)` rounds away from `b` when their magnitudes
+    // differ (a goal at x = 1.5e-57 after a vertex at 0.77 came out at 0; fuzz: plan).
+    if u >= 1.0 {
+        return w[v + 1];
+    }
+    w[v] + (w[v + 1] - w[v]) * u
 }
 
 /// Drops anchors that coincide with their predecessor, then fits the rest; afterwards anchor
@@ -608,6 +615,11 @@ fn refine(
             k = b + 1;
         }
         next.extend_from_slice(&anchors[k.min(anchors.len())..]);
+        if next.len() > MAX_ANCHORS {
+            // A long path refined everywhere: the fit would refuse the anchors (a valid
+            // query must not fail with "bad anchors"); the fallback below is bounded.
+            break;
+        }
         anchors = next;
         spline = fit(&mut anchors, hs, hg)?;
         clearance = check(&spline)?;
@@ -615,7 +627,9 @@ fn refine(
     if !clearance.certified {
         // The last resort: the whole polyline, densely.
         report.fallback = true;
-        let count = (n as f64 / FINEST_STEP).round() as usize;
+        // At most MAX_ANCHORS anchors: a 13 km polyline of 1.4 × 10⁵ vertices asked for
+        // 1 000 001 at 1/8 of a step (issue 16).
+        let count = ((n as f64 / FINEST_STEP).round() as usize).min(MAX_ANCHORS - 1);
         anchors = (0..=count)
             .map(|j| {
                 let t = n as f64 * j as f64 / count as f64;
@@ -711,4 +725,28 @@ fn spline_knots(spline: &Spline, accuracy: f64) -> Result<Vec<f64>> {
     Ok((0..=spline.len())
         .map(|i| table.segment_start(i).unwrap_or(0.0))
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Fuzz (plan) regression: the last anchor of a taut curve is the polyline's last vertex
+    /// exactly, even where `a + (b − a)` rounds (a goal at x = 1.5e-57 after a vertex at 0.77
+    /// ended the curve at x = 0, not at the goal). The whole input is
+    /// `fuzz/corpus/plan/seed-regression-tiny-goal-coordinate`.
+    #[test]
+    fn the_polyline_ends_exactly_at_its_vertices() {
+        let w = [
+            Point2::new(0.77, -3.634),
+            Point2::new(0.3, -3.634),
+            Point2::new(1.516_630_635_615_966e-57, -3.634_239_130_434_782_5),
+        ];
+        assert_eq!(polyline_at(&w, 2.0), w[2]);
+        assert_eq!(polyline_at(&w, 1.0), w[1]);
+        assert_eq!(polyline_at(&w, 0.0), w[0]);
+        let anchors = polyline_anchors(&w, 0.05).unwrap();
+        assert_eq!(anchors.last().map(|a| a.p), Some(w[2]));
+        assert_eq!(anchors[0].p, w[0]);
+    }
 }
