@@ -12,12 +12,24 @@ pub(crate) fn read_bounded(path: &Path) -> Result<Vec<u8>> {
     read_at_most(path, MAX_FILE_BYTES)
 }
 
-/// Reads a whole file, refusing anything larger than `limit` bytes.
+/// Reads a whole file, refusing anything larger than `limit` bytes, and anything that is not
+/// a regular file (after following symlinks) before opening it: a FIFO with no writer would
+/// block `open` forever, a character device (`/dev/zero`) never ends.
 pub(crate) fn read_at_most(path: &Path, limit: u64) -> Result<Vec<u8>> {
     use std::io::Read;
     let bad = |e: std::io::Error| Error::BadMap {
         reason: format!("{}: {e}", shown(path)),
     };
+    let kind = std::fs::metadata(path).map_err(bad)?.file_type();
+    if !kind.is_file() {
+        return Err(Error::BadMap {
+            reason: format!(
+                "{}: not a regular file (it is {})",
+                shown(path),
+                file_kind(kind)
+            ),
+        });
+    }
     let file = std::fs::File::open(path).map_err(bad)?;
     let mut bytes = Vec::new();
     file.take(limit.saturating_add(1))
@@ -31,6 +43,28 @@ pub(crate) fn read_at_most(path: &Path, limit: u64) -> Result<Vec<u8>> {
     Ok(bytes)
 }
 
+/// What a non-regular file is, for the error message.
+fn file_kind(kind: std::fs::FileType) -> &'static str {
+    if kind.is_dir() {
+        return "a directory";
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if kind.is_fifo() {
+            return "a FIFO";
+        }
+        if kind.is_socket() {
+            return "a socket";
+        }
+        if kind.is_char_device() || kind.is_block_device() {
+            return "a device";
+        }
+    }
+    "a special file"
+}
+
+/// Reads a whole text file (see [`read_bounded`]), refusing invalid UTF-8.
 pub(crate) fn read_text(path: &Path) -> Result<String> {
     String::from_utf8(read_bounded(path)?).map_err(|_| Error::BadMap {
         reason: format!("{}: not a text file (invalid UTF-8)", shown(path)),
