@@ -2,6 +2,10 @@
 //!
 //! Exit codes: 0 success; 2 bad usage or bad input (one `error: …` line on stderr); 3 no path
 //! (start or goal blocked, or the goal unreachable).
+//!
+//! A reader that goes away is not an error (as ripgrep, fd, jq): when stdout is a closed
+//! pipe the command stops writing and exits 0 without a message; a closed stderr loses the
+//! summary or the error line, never the exit code. No write panics (no `println!`).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -14,7 +18,7 @@ use c2path::{
     SearchAlgorithm, SearchLattice, Searcher, Thresholds,
 };
 use clap::{Parser, Subcommand};
-use serde_json::{Value, json};
+use serde_json::json;
 
 mod bundled;
 mod geodesic;
@@ -81,9 +85,10 @@ struct PlanArgs {
     /// World position X,Y of the image's bottom-left corner (m).
     #[arg(long, value_parser = parse_xy, allow_hyphen_values = true)]
     origin: Option<Point2<f64>>,
-    /// Arc-length step of the output samples (m).
-    #[arg(long, default_value_t = PlanOptions::default().sample_step(), allow_hyphen_values = true)]
-    sample_step: f64,
+    /// Arc-length step of the output samples (m). Default: 0.01, longer on paths over 1 km
+    /// (at most 100 000 samples; the JSON's `sample_step` is the one used).
+    #[arg(long, allow_hyphen_values = true)]
+    sample_step: Option<f64>,
     /// The safe method's front end: `taut` (the lattice path pulled taut) or `lattice` (the
     /// paper's lattice staircase, refined).
     #[arg(long, default_value = PlanOptions::default().front_end().name(), value_parser = parse_front_end)]
@@ -162,7 +167,7 @@ fn main() -> ExitCode {
             }
             let text = e.render().to_string();
             let first = text.lines().next().unwrap_or("error: bad usage");
-            eprintln!("{first} (see `c2path --help`)");
+            let _ = emit(Stream::Stderr, &format!("{first} (see `c2path --help`)"));
             return ExitCode::from(2);
         }
     };
@@ -174,9 +179,59 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(f) if f.code == 0 => ExitCode::SUCCESS, // stdout went away: see `emit`
         Err(f) => {
-            eprintln!("error: {}", f.message);
+            let _ = emit(Stream::Stderr, &format!("error: {}", f.message));
             ExitCode::from(f.code)
+        }
+    }
+}
+
+/// Where [`emit`] writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Stream {
+    Stdout,
+    Stderr,
+}
+
+/// Writes `text` and a newline to `stream`, flushed (see [`write_to`]). A closed pipe is the reader going
+/// away, not a failure: on stdout it stops the command quietly (a [`Failure`] with code 0,
+/// which `main` turns into exit 0 without a message); on stderr the line is dropped. Any
+/// other write error is a failure naming the stream (exit 2).
+fn emit(stream: Stream, text: &str) -> Result<(), Failure> {
+    write_to(stream, |w| writeln!(w, "{text}"))
+}
+
+/// Runs `write` on `stream` and flushes it; a closed pipe and other errors as [`emit`].
+fn write_to(
+    stream: Stream,
+    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<(), Failure> {
+    let written = match stream {
+        Stream::Stdout => {
+            let mut out = std::io::stdout().lock();
+            write(&mut out).and_then(|()| out.flush())
+        }
+        Stream::Stderr => {
+            let mut err = std::io::stderr().lock();
+            write(&mut err).and_then(|()| err.flush())
+        }
+    };
+    match written {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => match stream {
+            Stream::Stdout => Err(Failure {
+                code: 0,
+                message: String::new(),
+            }),
+            Stream::Stderr => Ok(()),
+        },
+        Err(e) => {
+            let name = match stream {
+                Stream::Stdout => "stdout",
+                Stream::Stderr => "stderr",
+            };
+            Err(fail(format!("{name}: {e}")))
         }
     }
 }
@@ -284,7 +339,6 @@ fn run_plan(args: &PlanArgs) -> Result<(), Failure> {
         plan: &plan,
         time_ms: ms,
     };
-    let doc = serde_json::to_value(report).map_err(|e| fail(e.to_string()))?;
     let summary = format!("{summary}, travel time {:.2} s", plan.profile.travel_time);
     if let Some(path) = &args.png {
         let picture = render::PlanPicture {
@@ -298,26 +352,35 @@ fn run_plan(args: &PlanArgs) -> Result<(), Failure> {
         };
         render::plan_png(&picture, &plan)?;
     }
-    write_outputs(args.json.as_deref(), &doc, &summary)
+    write_outputs(args.json.as_deref(), &report, &summary)
 }
 
 /// Writes `doc` where `--json` says, and the human summary to stdout, or to stderr when the
-/// JSON goes to stdout.
-fn write_outputs(json: Option<&str>, doc: &Value, summary: &str) -> Result<(), Failure> {
-    let text = serde_json::to_string(doc).map_err(|e| fail(e.to_string()))?;
+/// JSON goes to stdout. The JSON is serialised straight into the output (a long plan's
+/// document is hundreds of MB as a `serde_json::Value`), and only when asked for.
+fn write_outputs(
+    json: Option<&str>,
+    doc: &impl serde::Serialize,
+    summary: &str,
+) -> Result<(), Failure> {
+    let write_json = |w: &mut dyn Write| -> std::io::Result<()> {
+        let mut w = std::io::BufWriter::with_capacity(1 << 16, w);
+        serde_json::to_writer(&mut w, doc)?;
+        writeln!(w)?;
+        w.flush()
+    };
     match json {
         Some("-") => {
-            let mut out = std::io::stdout().lock();
-            writeln!(out, "{text}").map_err(|e| fail(format!("stdout: {e}")))?;
-            eprintln!("{summary}");
+            write_to(Stream::Stdout, write_json)?;
+            emit(Stream::Stderr, summary)
         }
         Some(file) => {
-            std::fs::write(file, text + "\n").map_err(|e| fail(format!("{file}: {e}")))?;
-            println!("{summary}");
+            let mut out = std::fs::File::create(file).map_err(|e| fail(format!("{file}: {e}")))?;
+            write_json(&mut out).map_err(|e| fail(format!("{file}: {e}")))?;
+            emit(Stream::Stdout, summary)
         }
-        None => println!("{summary}"),
+        None => emit(Stream::Stdout, summary),
     }
-    Ok(())
 }
 
 fn parse_front_end(s: &str) -> Result<FrontEnd, String> {

@@ -49,3 +49,55 @@ pub fn pgm(rows: &[&str]) -> Vec<u8> {
     }
     v
 }
+
+/// Which standard stream of the child is a pipe whose reader has gone away.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Closed {
+    Stdout,
+    Stderr,
+}
+
+/// Runs `c2path` with `closed` connected to a pipe whose read end is already closed (so every
+/// write to it fails with `EPIPE`), the other stream captured. Returns the exit status and
+/// the captured stream.
+pub fn c2path_closed(args: &[&str], closed: Closed) -> (std::process::ExitStatus, String) {
+    let (reader, writer) = std::io::pipe().expect("pipe");
+    drop(reader);
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_c2path"));
+    cmd.args(args);
+    match closed {
+        Closed::Stdout => cmd.stdout(writer),
+        Closed::Stderr => cmd.stderr(writer),
+    };
+    let out = cmd.output().expect("run c2path");
+    let open = match closed {
+        Closed::Stdout => out.stderr,
+        Closed::Stderr => out.stdout,
+    };
+    (out.status, String::from_utf8_lossy(&open).into_owned())
+}
+
+/// Runs `c2path` with `args`, killing it if it has not finished after `limit`.
+///
+/// # Panics
+/// If it had to be killed (a hang).
+pub fn c2path_within(args: &[&str], limit: std::time::Duration) -> Output {
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_c2path"))
+        .args(args)
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run c2path");
+    let t0 = std::time::Instant::now();
+    while child.try_wait().expect("wait").is_none() {
+        if t0.elapsed() > limit {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("{args:?}: still running after {limit:?} (killed)");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.wait_with_output().expect("output")
+}
