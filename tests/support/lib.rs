@@ -194,3 +194,33 @@ pub const NEAR_WALL_RADIUS: f64 = 0.7;
 
 /// The cell size of [`near_wall_query`] (m): half a map pixel.
 pub const NEAR_WALL_CELL: f64 = 0.1;
+
+/// Issue 16's long path: a `size` × `size` px serpentine maze of 5 cm pixels, a wall on
+/// every 4th row (corridors 3 px = 15 cm wide) with a 6 px gap alternately at the right and
+/// at the left end, and a query from the bottom-left corner to the top-left one for a robot
+/// of radius [`SERPENTINE_RADIUS`]: the path runs the length of every corridor. At
+/// `size = 1024` that is 254 corridors of 51 m, a path of about 13 km (172 216 waypoints).
+///
+/// # Panics
+/// If `size` is below 16 or the map exceeds `MAX_MAP_CELLS`.
+pub fn serpentine(size: usize) -> (OccupancyGrid, Pose, Pose) {
+    assert!(size >= 16, "a serpentine needs at least 16 px");
+    let (w, h) = (size, size);
+    let mut blocked = vec![false; w * h];
+    for (k, iy) in (4..h - 4).step_by(4).enumerate() {
+        for ix in 0..w {
+            let gap = if k % 2 == 0 { ix >= w - 6 } else { ix < 6 };
+            blocked[iy * w + ix] = !gap;
+        }
+    }
+    let grid = OccupancyGrid::from_blocked(w, h, SERPENTINE_RESOLUTION, Point2::origin(), blocked)
+        .expect("a serpentine within the map limits");
+    let top = (h - 2) as f64 * SERPENTINE_RESOLUTION;
+    (grid, Pose::new(0.1, 0.1, 0.0), Pose::new(0.1, top, 0.0))
+}
+
+/// The pixel size of [`serpentine`] (m).
+pub const SERPENTINE_RESOLUTION: f64 = 0.05;
+
+/// The robot radius of [`serpentine`] (m): half a corridor's width.
+pub const SERPENTINE_RADIUS: f64 = 0.025;

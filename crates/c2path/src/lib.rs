@@ -72,8 +72,9 @@ pub use map::{
 #[cfg(feature = "serde")]
 pub use plan::PlanReport;
 pub use plan::{
-    DEFAULT_MAX_REFINEMENTS, EndTurns, FrontEnd, LATTICE_CACHE, Plan, PlanOptions, Planner, Pose,
-    SafeOutcome, SafeReport, SearchStats, Turn, plan, push_from_walls, safe_smooth,
+    DEFAULT_MAX_REFINEMENTS, DEFAULT_SAMPLE_STEP, DEFAULT_SAMPLES, EndTurns, FrontEnd,
+    LATTICE_CACHE, Plan, PlanOptions, Planner, Pose, SafeOutcome, SafeReport, SearchStats, Turn,
+    plan, push_from_walls, safe_smooth,
 };
 pub use profile::{Profile, ProfileOptions, speed_profile};
 pub use resample::{Method, equidistant_points, regression_search, reproduce};

@@ -76,7 +76,7 @@ pub fn sample(spline: &Spline, table: &ArcLengthTable, step: f64) -> Result<Vec<
         return Err(Error::OutOfRange {
             name: "sample step",
             value: step,
-            expected: "too small for the path length (more than 10⁶ samples)",
+            expected: "too small for the path length (more than 10⁶ samples): set a larger one, or leave it unset for the default",
         });
     }
     let n = n as usize;

@@ -9,7 +9,7 @@ mod safe;
 mod taut;
 
 pub use ends::{EndTurns, Turn};
-pub use options::{PlanOptions, Pose};
+pub use options::{DEFAULT_SAMPLE_STEP, DEFAULT_SAMPLES, PlanOptions, Pose};
 pub use planner::{LATTICE_CACHE, Planner, plan};
 #[cfg(feature = "serde")]
 pub use report::PlanReport;

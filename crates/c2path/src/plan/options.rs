@@ -76,7 +76,7 @@ impl From<Pose> for [f64; 3] {
 /// | `end_turns` | auto for safe, curve for the others | turns in place at the ends ([`EndTurns`]) |
 /// | `max_curvature` | none | a proven bound K on \|κ\| (1/m) |
 /// | `clearance` | [`ClearanceOptions::default`] | settings of the certified check |
-/// | `sample_step` | 0.01 m | arc-length step of the output samples |
+/// | `sample_step` | 0.01 m, or length / 10⁵ on paths over 1 km ([`DEFAULT_SAMPLES`]) | arc-length step of the output samples (the plan reports the one used) |
 /// | `accuracy` | [`DEFAULT_ACCURACY`] | arc-length table accuracy (m) |
 /// | `profile` | [`ProfileOptions::default`] | the robot's limits for the speed profile |
 ///
@@ -93,7 +93,7 @@ pub struct PlanOptions {
     spacing: Option<f64>,
     method: Method,
     search: SearchAlgorithm,
-    sample_step: f64,
+    sample_step: Option<f64>,
     accuracy: f64,
     safety_margin: Option<f64>,
     max_refinements: usize,
@@ -104,6 +104,13 @@ pub struct PlanOptions {
     profile: ProfileOptions,
 }
 
+/// The default arc-length step of the output samples (m), on paths up to 1 km.
+pub const DEFAULT_SAMPLE_STEP: f64 = 0.01;
+
+/// The most samples the default step gives a path: longer paths get a longer step
+/// (`length / DEFAULT_SAMPLES`), well within [`MAX_SAMPLES`](crate::MAX_SAMPLES).
+pub const DEFAULT_SAMPLES: usize = 100_000;
+
 impl Default for PlanOptions {
     fn default() -> Self {
         PlanOptions {
@@ -112,7 +119,7 @@ impl Default for PlanOptions {
             spacing: None,
             method: Method::default(),
             search: SearchAlgorithm::AStar,
-            sample_step: 0.01,
+            sample_step: None,
             accuracy: DEFAULT_ACCURACY,
             safety_margin: None,
             max_refinements: DEFAULT_MAX_REFINEMENTS,
@@ -156,9 +163,11 @@ impl PlanOptions {
         self
     }
 
-    /// Sets the arc-length step of the output samples (m).
-    pub fn with_sample_step(mut self, ds: f64) -> Self {
-        self.sample_step = ds;
+    /// Sets the arc-length step of the output samples (m); `None` means
+    /// [`DEFAULT_SAMPLE_STEP`], grown on long paths so that they get at most
+    /// [`DEFAULT_SAMPLES`] samples (see [`PlanOptions::sample_step_for`]).
+    pub fn with_sample_step(mut self, ds: impl Into<Option<f64>>) -> Self {
+        self.sample_step = ds.into();
         self
     }
 
@@ -249,9 +258,23 @@ impl PlanOptions {
         self.search
     }
 
-    /// The sample step.
+    /// The sample step as set, or [`DEFAULT_SAMPLE_STEP`] (the step of every path shorter
+    /// than 1 km; a longer one gets [`PlanOptions::sample_step_for`] its length).
     pub fn sample_step(&self) -> f64 {
+        self.sample_step.unwrap_or(DEFAULT_SAMPLE_STEP)
+    }
+
+    /// The sample step as set (`None`: the default, which grows with the length).
+    pub fn sample_step_set(&self) -> Option<f64> {
         self.sample_step
+    }
+
+    /// The sample step of a path `length` metres long: as set, or the default
+    /// [`DEFAULT_SAMPLE_STEP`] grown to `length / DEFAULT_SAMPLES` on paths over 1 km, so
+    /// that the default works for any path (a 13 km path gets 13 cm, 10⁵ samples).
+    pub fn sample_step_for(&self, length: f64) -> f64 {
+        self.sample_step
+            .unwrap_or_else(|| DEFAULT_SAMPLE_STEP.max(length / DEFAULT_SAMPLES as f64))
     }
 
     /// The arc-length accuracy (m).
@@ -321,7 +344,7 @@ impl PlanOptions {
         positive("robot radius", self.robot_radius)?;
         positive("cell size", self.cell_size())?;
         positive("spacing", self.spacing())?;
-        positive("sample step", self.sample_step)?;
+        positive("sample step", self.sample_step())?;
         positive("accuracy", self.accuracy)?;
         if let Some(delta) = self.safety_margin {
             finite("safety margin", delta)?;

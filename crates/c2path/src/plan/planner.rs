@@ -10,11 +10,11 @@ use super::options::{PlanOptions, Pose};
 use super::report::{Plan, SearchStats};
 use super::safe::safe_smooth;
 use crate::clearance::{ClearanceReport, Obstacles, TOUCH_TOLERANCE};
-use crate::curve::{ArcLengthTable, DUPLICATE_TOLERANCE, MAX_ANCHORS, Spline, sample};
+use crate::curve::{ArcLengthTable, DUPLICATE_TOLERANCE, MAX_ANCHORS, MAX_SAMPLES, Spline, sample};
 use crate::error::{End, Error, Result};
 use crate::map::OccupancyGrid;
 use crate::profile::speed_profile;
-use crate::resample::{Method, regression_search, reproduce};
+use crate::resample::{Method, regression_search_clear, reproduce};
 use crate::search::{LatticePath, SearchLattice};
 
 /// A map prepared for planning: the grid and its obstacle structure, built once and reused
@@ -159,6 +159,7 @@ impl Planner {
     /// [`Error::NoPath`] from the search; [`Error::MapTooLarge`] if the cell size makes too
     /// many cells.
     pub fn plan(&self, start: Pose, goal: Pose, options: &PlanOptions) -> Result<Plan> {
+        check_sample_step(start, goal, options)?;
         let (smoothed, safe) = match options.method() {
             Method::Safe => {
                 let outcome = safe_smooth(self, start, goal, options)?;
@@ -191,7 +192,8 @@ impl Planner {
                 });
             }
         }
-        let samples = sample(&spline, &table, options.sample_step())?;
+        let sample_step = options.sample_step_for(table.total_length());
+        let samples = sample(&spline, &table, sample_step)?;
         let mut profile = speed_profile(&samples, options.profile())?;
         // The turns in place: the robot starts driving after the start turn and arrives
         // after the goal turn.
@@ -215,6 +217,7 @@ impl Planner {
             max_abs_curvature: spline.max_abs_curvature(),
             length: table.total_length(),
             spline,
+            sample_step,
             samples,
             clearance,
             safe,
@@ -310,7 +313,7 @@ impl Planner {
             Method::Raw => Spline::fit(waypoints, sh, gh)?,
             Method::Regression => {
                 // The other methods fit the waypoints themselves and refuse more than
-                // MAX_ANCHORS there; refuse them here too, before the O(n²) scan.
+                // MAX_ANCHORS there; refuse them here too, before the search.
                 if waypoints.len() > MAX_ANCHORS {
                     return Err(Error::BadAnchors {
                         reason: format!(
@@ -319,15 +322,32 @@ impl Planner {
                         ),
                     });
                 }
-                // r was validated above, so the visibility test cannot fail.
-                let kept = regression_search(waypoints, |a, b| {
-                    matches!(self.obstacles.segment_clear(a, b, r), Ok(true))
-                });
+                // The scan of `regression_search` with this visibility, ranges of waypoints
+                // proven out of sight skipped (same output).
+                let kept = regression_search_clear(waypoints, &self.obstacles, r);
                 Spline::fit(&kept, sh, gh)?
             }
             _ => reproduce(waypoints, sh, gh, options.spacing(), options.accuracy())?,
         })
     }
+}
+
+/// A sample step set too small for the query, refused before the work: every path is at
+/// least as long as the straight line from start to goal, so a step that gives that line
+/// [`MAX_SAMPLES`] samples fails for every path (the default step never does).
+fn check_sample_step(start: Pose, goal: Pose, options: &PlanOptions) -> Result<()> {
+    let Some(step) = options.sample_step_set() else {
+        return Ok(());
+    };
+    let chord = (goal.position - start.position).norm();
+    if chord / step >= MAX_SAMPLES as f64 {
+        return Err(Error::OutOfRange {
+            name: "sample step",
+            value: step,
+            expected: "too small for the distance from start to goal (more than 10⁶ samples): set a larger one, or leave it unset for the default",
+        });
+    }
+    Ok(())
 }
 
 /// Plans on `grid` in one call; see [`Planner::plan`]. Build a [`Planner`] instead to reuse

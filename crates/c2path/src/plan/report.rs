@@ -80,6 +80,9 @@ pub struct Plan {
     pub length: f64,
     /// Its largest |κ| (1/m).
     pub max_abs_curvature: f64,
+    /// The arc-length step of the samples (m): as set, or the default for this length
+    /// ([`PlanOptions::sample_step_for`](crate::PlanOptions::sample_step_for)).
+    pub sample_step: f64,
     /// Samples every `sample_step` of arc length, plus the end.
     pub samples: Vec<Sample>,
     /// The certified clearance check of the final curve (for every method).
@@ -171,6 +174,7 @@ mod tests {
             "segments",
             "length",
             "max_abs_curvature",
+            "sample_step",
             "samples",
             "clearance",
             "safe",
