@@ -37,7 +37,7 @@ use super::planner::Planner;
 use super::report::SearchStats;
 use super::taut;
 use crate::clearance::{ClearanceOptions, ClearanceReport, Obstacles};
-use crate::curve::{ArcLengthTable, DUPLICATE_TOLERANCE, MAX_ANCHORS, Spline};
+use crate::curve::{ArcLengthTable, DUPLICATE_TOLERANCE, MAX_ANCHORS, Spline, distinct};
 use crate::error::Error;
 use crate::error::{Result, positive};
 use crate::geodesic::{GeodesicOptions, geodesic};
@@ -131,6 +131,12 @@ pub fn push_from_walls(
     let mut moved = 0;
     for i in 1..n - 1 {
         let mut p = waypoints[i];
+        // Neighbours stay apart: a move may not take the waypoint within half its distance
+        // to either neighbour. Both neighbours of a waypoint in a corner are pushed towards
+        // the same point of the passage; unguarded, the second landed on the first and the
+        // fit refused the pair ("anchors coincide", issue 16).
+        let (prev, next) = (waypoints[i - 1], waypoints[i + 1]);
+        let keep = 0.5 * (p - prev).norm().min((next - p).norm());
         for _ in 0..8 {
             let d = obstacles.distance(p);
             if d >= r + target {
@@ -146,8 +152,10 @@ pub fn push_from_walls(
             }
             let q = p + g.normalize() * (r + target - d).min(target);
             if obstacles.distance(q) <= d
-                || !clear(waypoints[i - 1], q)
-                || !clear(q, waypoints[i + 1])
+                || (q - prev).norm() < keep
+                || (next - q).norm() < keep
+                || !clear(prev, q)
+                || !clear(q, next)
             {
                 break;
             }
@@ -169,12 +177,19 @@ struct Anchor {
     p: Point2<f64>,
 }
 
-/// The point of the waypoint polyline at parameter `t ∈ [0, n]`.
+/// The point of the waypoint polyline at parameter `t ∈ [0, n]` (a vertex exactly at whole
+/// `t`).
 fn polyline_at(w: &[Point2<f64>], t: f64) -> Point2<f64> {
     let n = w.len() - 1;
     let t = t.clamp(0.0, n as f64);
     let v = (t.floor() as usize).min(n.saturating_sub(1));
-    w[v] + (w[v + 1] - w[v]) * (t - v as f64)
+    let u = t - v as f64;
+    // The vertex itself at u = 1: `a + (b − a)` rounds away from `b` when their magnitudes
+    // differ (a goal at x = 1.5e-57 after a vertex at 0.77 came out at 0; fuzz: plan).
+    if u >= 1.0 {
+        return w[v + 1];
+    }
+    w[v] + (w[v + 1] - w[v]) * u
 }
 
 /// Drops anchors that coincide with their predecessor, then fits the rest; afterwards anchor
@@ -224,17 +239,30 @@ pub fn safe_smooth(
     let front_end = options.front_end();
     let delta = options.safety_margin();
     // `shortest`: the lowest lattice cost over the margins searched.
-    let (lattice, path, margin, shortest) = match front_end {
-        FrontEnd::Taut => taut_search(planner, start, goal, options, &[delta, delta / 4.0, 0.0])?,
+    let (lattice, path, margin, shortest, algorithm) = match front_end {
+        FrontEnd::Taut => {
+            match taut_search(planner, start, goal, options, &[delta, delta / 4.0, 0.0]) {
+                Ok((lattice, path, margin, shortest)) => {
+                    (lattice, path, margin, shortest, SearchAlgorithm::Jps)
+                }
+                // The pixel lattice's window (⌈2r / pixel⌉ pixels) can be wider than the
+                // paper's (⌈2r / c⌉ cells of c): then the paper's lattice may connect poses
+                // that the pixel lattice does not, and safe plans wherever raw does.
+                Err(Error::NoPath { .. } | Error::Blocked { .. })
+                    if paper_window_is_narrower(planner, options) =>
+                {
+                    let (lattice, path) = planner.paper_path(start, goal, options)?;
+                    let cost = path.cost;
+                    (lattice, path, 0.0, cost, options.search())
+                }
+                Err(e) => return Err(e),
+            }
+        }
         FrontEnd::Lattice => {
             let (lattice, path, margin) = search_with_margin(planner, start, goal, options)?;
             let cost = path.cost;
-            (lattice, path, margin, cost)
+            (lattice, path, margin, cost, options.search())
         }
-    };
-    let algorithm = match front_end {
-        FrontEnd::Taut => SearchAlgorithm::Jps,
-        FrontEnd::Lattice => options.search(),
     };
     let mut waypoints = path.waypoints(start.position, goal.position, lattice.cell_size());
     // Without the full margin the lattice path may touch walls in narrow passages: recentre
@@ -249,9 +277,10 @@ pub fn safe_smooth(
     } else {
         0
     };
-    // A push may bring a waypoint within rounding of its neighbour: the curve refines the
-    // polyline, which the duplicate does not change, and the fit would refuse it.
-    waypoints.dedup_by(|b, a| (*b - *a).norm() <= DUPLICATE_TOLERANCE);
+    // The push keeps neighbours apart; a waypoint within rounding of its neighbour (a lattice
+    // end snapped onto the start) would still be refused by the fit, and the polyline the
+    // curve refines does not need it.
+    let waypoints = distinct(&waypoints);
     let smooth = |widen: f64, known: f64, waypoints: &[Point2<f64>]| {
         Smoothing {
             planner,
@@ -473,6 +502,26 @@ fn search_with_margin(
     Ok((plain, plain_path, 0.0))
 }
 
+/// The taut front end's cell size: one map pixel, or the least whole number of pixels per
+/// cell within the lattice size limit; or the cell size the caller set.
+fn taut_cell(planner: &Planner, options: &PlanOptions) -> f64 {
+    let grid = planner.grid();
+    let cells = grid.width() as f64 * grid.height() as f64;
+    let per_cell = (cells / MAX_LATTICE_CELLS as f64).sqrt().ceil().max(1.0);
+    options
+        .cell_size_set()
+        .unwrap_or(grid.resolution() * per_cell)
+}
+
+/// True if the paper's lattice (cell size c) has a narrower window than the taut front
+/// end's lattice of map pixels, so that it may connect poses that one does not (an
+/// unreachable goal is otherwise not searched again).
+fn paper_window_is_narrower(planner: &Planner, options: &PlanOptions) -> bool {
+    let r = options.robot_radius();
+    let window = |cell: f64| (2.0 * r / cell).ceil() * cell;
+    window(options.cell_size()) < window(taut_cell(planner, options))
+}
+
 /// The taut front end's search: Jump Point Search on the window lattice of one cell per map
 /// pixel (coarser only where that lattice would exceed its size limit, or the cell size set
 /// in the options), inflated by the safety margin δ, then δ/4, then not at all.
@@ -485,14 +534,7 @@ fn taut_search(
 ) -> Result<(Arc<SearchLattice>, LatticePath, f64, f64)> {
     let (a, b) = (start.position, goal.position);
     let r = options.robot_radius();
-    let grid = planner.grid();
-    let cells = grid.width() as f64 * grid.height() as f64;
-    // One cell per pixel, or the least whole number of pixels per cell within the limit; or
-    // the cell size the caller set.
-    let per_cell = (cells / MAX_LATTICE_CELLS as f64).sqrt().ceil().max(1.0);
-    let cell = options
-        .cell_size_set()
-        .unwrap_or(grid.resolution() * per_cell);
+    let cell = taut_cell(planner, options);
     let mut last = None;
     let mut found: Vec<(Arc<SearchLattice>, LatticePath, f64)> = Vec::new();
     for (k, &margin) in margins.iter().enumerate() {
@@ -515,7 +557,7 @@ fn taut_search(
     let shortest = found.iter().map(|f| f.1.cost).fold(f64::INFINITY, f64::min);
     let Some(k) = found.iter().position(|f| f.1.cost == shortest) else {
         // With a cell size the caller set (coarser than a pixel), a finer one may pass.
-        let finest = grid.resolution();
+        let finest = planner.grid().resolution();
         return Err(match last {
             Some(Error::NoPath { expanded, .. })
                 if options.cell_size_set().is_some() && cell > finest =>
@@ -701,6 +743,9 @@ fn refine(
 ) -> Result<(Spline, ClearanceReport, SafeReport)> {
     positive("spacing", input.spacing)?;
     positive("robot radius", input.robot_radius)?;
+    // Every curve below is fitted through points of this polyline (the reproduce curve
+    // through its vertices): without coinciding vertices, no fit refuses its anchors.
+    let waypoints = &distinct(waypoints);
     let (hs, hg, r) = (input.start_heading, input.goal_heading, input.robot_radius);
     let check = |s: &Spline| input.obstacles.check_spline(s, r, input.clearance);
     let n = waypoints.len() - 1;
@@ -760,6 +805,11 @@ fn refine(
             k = b + 1;
         }
         next.extend_from_slice(&anchors[k.min(anchors.len())..]);
+        if next.len() > MAX_ANCHORS {
+            // A long path refined everywhere: the fit would refuse the anchors (a valid
+            // query must not fail with "bad anchors"); the fallback below is bounded.
+            break;
+        }
         anchors = next;
         spline = fit(&mut anchors, hs, hg)?;
         clearance = check(&spline)?;
@@ -767,7 +817,9 @@ fn refine(
     if !clearance.certified {
         // The last resort: the whole polyline, densely.
         report.fallback = true;
-        let count = (n as f64 / FINEST_STEP).round() as usize;
+        // At most MAX_ANCHORS anchors: a 13 km polyline of 1.4 × 10⁵ vertices asked for
+        // 1 000 001 at 1/8 of a step (issue 16).
+        let count = ((n as f64 / FINEST_STEP).round() as usize).min(MAX_ANCHORS - 1);
         anchors = (0..=count)
             .map(|j| {
                 let t = n as f64 * j as f64 / count as f64;
@@ -863,4 +915,28 @@ fn spline_knots(spline: &Spline, accuracy: f64) -> Result<Vec<f64>> {
     Ok((0..=spline.len())
         .map(|i| table.segment_start(i).unwrap_or(0.0))
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Fuzz (plan) regression: the last anchor of a taut curve is the polyline's last vertex
+    /// exactly, even where `a + (b − a)` rounds (a goal at x = 1.5e-57 after a vertex at 0.77
+    /// ended the curve at x = 0, not at the goal). The whole input is
+    /// `fuzz/corpus/plan/seed-regression-tiny-goal-coordinate`.
+    #[test]
+    fn the_polyline_ends_exactly_at_its_vertices() {
+        let w = [
+            Point2::new(0.77, -3.634),
+            Point2::new(0.3, -3.634),
+            Point2::new(1.516_630_635_615_966e-57, -3.634_239_130_434_782_5),
+        ];
+        assert_eq!(polyline_at(&w, 2.0), w[2]);
+        assert_eq!(polyline_at(&w, 1.0), w[1]);
+        assert_eq!(polyline_at(&w, 0.0), w[0]);
+        let anchors = polyline_anchors(&w, 0.05).unwrap();
+        assert_eq!(anchors.last().map(|a| a.p), Some(w[2]));
+        assert_eq!(anchors[0].p, w[0]);
+    }
 }
