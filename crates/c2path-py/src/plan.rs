@@ -48,10 +48,8 @@ impl PyPlan {
             plan: &self.plan,
             time_ms: self.time_ms,
         };
-        // Through a JSON value, as the CLI writes it (its keys sorted).
-        serde_json::to_value(report)
-            .and_then(|v| serde_json::to_string(&v))
-            .map_err(|e| errors::input(e.to_string()))
+        // Straight from the schema's types, as the CLI writes it (keys in their order).
+        serde_json::to_string(&report).map_err(|e| errors::input(e.to_string()))
     }
 }
 

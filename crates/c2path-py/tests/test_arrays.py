@@ -38,8 +38,10 @@ def test_plan_arrays_have_their_shapes_and_the_json_numbers(maze_planner, settin
 def test_sample_and_at_are_the_cores_points(maze_planner, setting1):
     plan = maze_planner.plan(*setting1)
     samples = plan.samples
-    # The plan's own step gives the plan's own samples, exactly.
-    np.testing.assert_array_equal(plan.sample(c2path.defaults()["sample_step"]), samples)
+    # The plan's own step (the default: 1 cm on a path this short) gives its own samples.
+    step = plan.to_dict()["sample_step"]
+    assert c2path.defaults()["sample_step"] is None and step == 0.01
+    np.testing.assert_array_equal(plan.sample(step), samples)
     coarse = plan.sample(0.5)
     assert coarse.shape[1] == 5 and coarse[0, 0] == 0.0 and coarse[-1, 0] == plan.length
     # at(s) lands on the samples (to the arc-length table's accuracy) ...
