@@ -73,7 +73,7 @@ fuzz_target!(|data: &[u8]| {
         12 => drop(round_trip::<Geodesic>(text)),
         _ => {
             drop(round_trip::<Scenario>(text));
-            drop(round_trip::<Pose>(text));
+            let _ = round_trip::<Pose>(text);
         }
     }
 });
