@@ -574,7 +574,7 @@ fn taut_search(
     };
     let taut_length = |f: &(Arc<SearchLattice>, LatticePath, f64)| {
         let w = f.1.waypoints(a, b, f.0.cell_size());
-        polyline_length(&taut::pull(&w, planner.obstacles(), r, r + f.2))
+        taut::length(&taut::pull(&w, planner.obstacles(), r, r + f.2))
     };
     let mut least = None;
     let i = (0..found.len())
@@ -619,6 +619,9 @@ fn through_gaps(
         .ok()?;
     let inscribed = lattice.find_path_with(a, b, SearchAlgorithm::Jps).ok()?;
     planner.keep(key, &lattice);
+    if inscribed.cost >= shortest {
+        return None;
+    }
     // Around each corner the smaller square cuts closer (3.5–4.5 % shorter on the bundled
     // maze's settings) without passing any gap: only a route that is shorter and passes
     // between two walls the window cannot is pulled taut and compared.
@@ -629,30 +632,33 @@ fn through_gaps(
     // they lie on opposite diagonal sides of it (or it hairpins round a wall's end).
     let step = grid.resolution();
     let mut sides = 0u8;
-    let mut passes_gap = false;
-    for s in w.windows(2) {
+    let passes_gap = w.windows(2).any(|s| {
         let n = ((s[1] - s[0]).norm() / step).ceil().clamp(1.0, 1e7) as usize;
-        for k in 0..n {
+        (0..n).any(|k| {
             let q = blocked_sides(grid, s[0] + (s[1] - s[0]) * (k as f64 / n as f64), r);
             sides = if q == 0 { 0 } else { sides | q };
-            passes_gap |= sides & 0b1001 == 0b1001 || sides & 0b0110 == 0b0110;
-        }
-    }
-    if inscribed.cost >= shortest || !passes_gap {
+            sides & 0b1001 == 0b1001 || sides & 0b0110 == 0b0110
+        })
+    });
+    if !passes_gap {
         return None;
     }
     let obstacles = planner.obstacles();
     let shorter = |l: f64| l < (1.0 - MAX_DETOUR) * length;
-    if !shorter(polyline_length(&taut::pull(&w, obstacles, r, 0.0))) {
+    if !shorter(taut::length(&taut::pull(&w, obstacles, r, 0.0))) {
         return None;
     }
     let ends = obstacles.distance(a).min(obstacles.distance(b));
     let delta = options.safety_margin();
     let budget = GeodesicOptions::default().with_max_work(GAP_WORK);
     [delta / 4.0, delta / 16.0].into_iter().find_map(|slack| {
+        // The ends may leave too little slack for any curve to use.
         let rho = (r + slack).min(ends);
+        if rho - r <= delta / 64.0 {
+            return None;
+        }
         let g = geodesic(planner, a, b, rho, &budget).ok()?;
-        (shorter(g.length) && rho - r > delta / 64.0).then(|| (g.polyline((rho - r) / 8.0), rho))
+        shorter(g.length).then(|| (g.polyline((rho - r) / 8.0), rho))
     })
 }
 
@@ -686,21 +692,17 @@ fn blocked_sides(grid: &crate::map::OccupancyGrid, p: Point2<f64>, r: f64) -> u8
     sides
 }
 
-/// The length of a polyline (m).
-fn polyline_length(w: &[Point2<f64>]) -> f64 {
-    w.windows(2).map(|s| (s[1] - s[0]).norm()).sum()
-}
-
 /// The work budget of [`through_gaps`]' geodesic (see [`GeodesicOptions::with_max_work`]):
 /// 2·10⁷ units, about 0.2 s; the project's maps need at most 5·10⁷ for a path across maze512,
 /// most at most 10⁶.
 const GAP_WORK: usize = 20_000_000;
 
 /// How much shorter (relative) one lattice route must be than another to count as another
-/// way round for certain: 8 % (between 3 and 8 %, their taut lengths decide). Lattice costs differ more than lengths do — a window kept further from
-/// the walls (a margin), or a larger one, goes round each corner wider on the lattice, 3.5–4.5 %
-/// in all on the bundled maze's settings — so routes of the same homotopy stay within it,
-/// where a closed passage or a gap usually makes tens of per cent.
+/// way round for certain: 8 % (between 3 and 8 %, their taut lengths decide). Lattice costs
+/// differ more than lengths do — a window kept further from the walls (a margin), or a larger
+/// one, goes round each corner wider on the lattice, 3.5–4.5 % in all on the bundled maze's
+/// settings — so routes of the same homotopy stay within it, where a closed passage or a gap
+/// usually makes tens of per cent.
 const LATTICE_DETOUR: f64 = 0.08;
 
 /// How much shorter (relative) a route must be to count as another: 3 % (taut lengths, or

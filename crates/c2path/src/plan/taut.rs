@@ -335,10 +335,15 @@ pub(super) fn prefix(pts: &[Point2<f64>], length: f64) -> Vec<Point2<f64>> {
     out
 }
 
+/// The length of the polyline `pts` (m).
+pub(super) fn length(pts: &[Point2<f64>]) -> f64 {
+    pts.windows(2).map(|w| (w[1] - w[0]).norm()).sum()
+}
+
 /// Points of the polyline `pts` at equal arc-length steps of at most `spacing` — but never
 /// more than `max_gaps` steps — from its first point to its last (both included, exactly).
 pub(super) fn resample(pts: &[Point2<f64>], spacing: f64, max_gaps: usize) -> Vec<Point2<f64>> {
-    let total: f64 = pts.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
+    let total = length(pts);
     let gaps = (total / spacing - 1e-9).ceil().clamp(1.0, max_gaps as f64) as usize;
     let step = total / gaps as f64;
     let mut out = Vec::with_capacity(gaps + 1);
@@ -360,10 +365,6 @@ pub(super) fn resample(pts: &[Point2<f64>], spacing: f64, max_gaps: usize) -> Ve
 mod tests {
     use super::*;
     use crate::map::{Occupancy, OccupancyGrid};
-
-    fn length(p: &[Point2<f64>]) -> f64 {
-        p.windows(2).map(|w| (w[1] - w[0]).norm()).sum()
-    }
 
     /// Around one square obstacle between start and goal, the taut path is the closed-form
     /// geodesic (tangent, arc of radius ρ, tangent) up to the polygon's tolerance, and it
