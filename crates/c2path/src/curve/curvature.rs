@@ -1125,13 +1125,20 @@ impl Prepared {
             None => {
                 let (dp, dpp) = (self.dp_max, self.dpp);
                 // |c|, |c′|, |c″| from |d| |d′| …, or from the convex hulls of their
-                // Bernstein coefficients (small on nearly straight segments).
+                // Bernstein coefficients (small on nearly straight segments), and sharper:
+                // |g| ≤ |g(u)| + max |g′| r on [lo, hi] for g = c, c′, f′ (near a cusp the
+                // local values are far below the global bounds).
                 let sum = |m: &[f64], e: &[f64]| -> f64 { m.iter().chain(e).sum() };
-                let c = (dmax * dp).min(sum(&self.cc_mag, &self.cc_err));
-                let cp = (dmax * dpp).min(sum(&self.ccp_mag, &self.ccp_err));
                 let cpp = (dp * dpp).min(sum(&self.ccp_mag, &self.ccp_err));
-                let (f, fp, fpp) = (dmax * dmax, 2.0 * dmax * dp, 2.0 * (dp * dp + dmax * dpp));
-                (2.0 * cpp * f + cp * fp + 3.0 * c * fpp) * (hi - lo)
+                let cp = (dmax * dpp).min(sum(&self.ccp_mag, &self.ccp_err));
+                let (f, fpp) = (dmax * dmax, 2.0 * (dp * dp + dmax * dpp));
+                let c = (dmax * dp)
+                    .min(sum(&self.cc_mag, &self.cc_err))
+                    .min((l.c.abs() + l.ec + cp * r) * (1.0 + 4.0 * U));
+                let cp = cp.min((l.cp.abs() + l.ecp + cpp * r) * (1.0 + 4.0 * U));
+                let (dd1, edd1) = dot_err(l.d, l.ed, l.d1, l.ed1);
+                let fp = (2.0 * dmax * dp).min(2.0 * (dd1.abs() + edd1) + fpp * r);
+                (2.0 * cpp * f + cp * fp + 3.0 * c * fpp) * (hi - lo) * (1.0 + 16.0 * U)
             }
         };
         let d2 = dmin * dmin;
@@ -1564,6 +1571,14 @@ mod tests {
                 (-0.693_255_548_239_379_1, -0.144_810_440_499_581_33),
             ],
             [(0.0, 0.0), (1.0, 1e-9), (2.0, -1e-9), (3.0, 0.0)],
+            // A nearly collinear reversal with its peak (3.8·10¹⁵) in a wide noise band of N:
+            // the location loss from global bounds on N′ was 2.1·10⁻⁹ relative.
+            [
+                (0.0, 0.0),
+                (0.209_362_558_773_123_49, -5.424_046_589_804_413e-7),
+                (-0.227_563_545_198_675_72, -1.392_069_949_226_041_8e-7),
+                (0.669_333_573_123_952_7, 1.003_428_408_965_099e-6),
+            ],
             [(0.0, 0.0), (1.0, 0.0), (1.05, 0.9), (1.1, 1.8)],
         ];
         for p in cases {
