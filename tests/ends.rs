@@ -255,3 +255,52 @@ fn a_coarse_lattice_retries_finer_cells() {
         "{e:?}"
     );
 }
+
+/// Ends with no slack at all: the start (maze) or the goal (TurtleBot3) exactly r from a
+/// wall. The taut leg from such an end must leave the wall (before: it ran along it at
+/// r + 4 mm for 1.6 m and the curve turned at 174 1/m at the next corner), and a turned end
+/// must not leave towards the wall (before: the TurtleBot3 goal was reached along a chord
+/// 9° into the wall, 0.08 mm inside the clearance, uncertified).
+#[test]
+fn ends_exactly_r_from_a_wall_are_certified_and_drivable() {
+    let (grid, _) = c2path_suite::maze();
+    let maze = Planner::new(grid);
+    let ros = c2path::load_ros_map(c2path_suite::asset("ros/turtlebot3_world.yaml")).unwrap();
+    let turtlebot = Planner::new(ros);
+    let r = PlanOptions::default().robot_radius();
+    let cases = [
+        // The maze's wall from y = 4.2 m above the start, which heads along it.
+        (
+            &maze,
+            Pose::new(4.5, 4.0, 0.0),
+            Pose::new(7.5, 6.0, PI / 4.0),
+        ),
+        // The TurtleBot3 goal 0.2 m east of a pixel corner at (1.3, −1.0).
+        (
+            &turtlebot,
+            Pose::new(-1.5, 1.0, 0.0),
+            Pose::new(1.5, -1.0, 0.0),
+        ),
+    ];
+    for (planner, start, goal) in cases {
+        let end = [start.position, goal.position]
+            .map(|p| planner.obstacles().distance(p))
+            .into_iter()
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            (end - r).abs() < 1e-12,
+            "an end exactly r from a wall: {end}"
+        );
+        let p = planner.plan(start, goal, &PlanOptions::default()).unwrap();
+        assert!(
+            p.clearance.certified,
+            "{start:?} → {goal:?}: {:?}",
+            p.clearance
+        );
+        assert!(
+            p.max_abs_curvature <= 4.0 / r && dense_max_curvature(&p) <= p.max_abs_curvature,
+            "{start:?} → {goal:?}: {} 1/m",
+            p.max_abs_curvature
+        );
+    }
+}

@@ -244,6 +244,7 @@ impl Planner {
             start.heading,
             goal.heading,
             options,
+            &self.obstacles,
             |s| s,
             |ends| self.paper_curve(method, &waypoints, ends, options),
         )?;

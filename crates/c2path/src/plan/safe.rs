@@ -17,7 +17,9 @@
 //! that report says `certified` (a proof, not a sampling).
 //!
 //! Certified whenever (a) the start and goal disks clear the obstacles by at least the safety
-//! margin δ (at exactly r, a heading towards the wall admits no clear C¹ curve at all), and
+//! margin δ, or the robot turns in place there (at exactly r, a heading towards the wall
+//! admits no clear C¹ curve at all; a turned end leaves along the wall or away from it, and
+//! its taut leg gains the margin within 2δ, see `taut.rs`), and
 //! (b) the lattice polyline — searched with margin δ or δ/4 where one connects the poses,
 //! else the plain lattice with its waypoints recentred by [`push_from_walls`] — keeps some
 //! slack beyond r. (b) fails only through a passage exactly as wide as the robot's window,
@@ -444,6 +446,7 @@ impl Smoothing<'_> {
             self.start.heading,
             self.goal.heading,
             options,
+            obstacles,
             |r: &(Spline, ClearanceReport, SafeReport)| &r.0,
             |ends| {
                 let input = Refinement {

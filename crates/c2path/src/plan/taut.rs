@@ -45,11 +45,18 @@ type Point = (Point2<f64>, f64);
 
 /// The polyline clearance test: each point's required clearance is ρ unless the point is
 /// itself closer (the start or the goal may be nearer a wall than ρ; a segment from it can
-/// clear no more than it does).
+/// clear no more than it does). Such a segment must gain the clearance it lacks within
+/// [`RAMP`] times that much of its length, and keep ρ beyond: otherwise a leg from a start
+/// at exactly r, pulled taut along the wall, kept r (+ 4 mm) for 1.6 m, and the curve
+/// along it had no room to round the next corner (174 1/m on the bundled maze).
 struct Clear<'a> {
     obstacles: &'a Obstacles,
     rho: f64,
 }
+
+/// A segment from a point with clearance ρ − g (g > 0) keeps only ρ − g within `RAMP` g of
+/// it: it leaves the wall at ≥ 30° on average.
+const RAMP: f64 = 2.0;
 
 impl Clear<'_> {
     /// The clearance required at `p`: ρ, or less where `p` itself has less.
@@ -57,17 +64,41 @@ impl Clear<'_> {
         self.rho.min(self.obstacles.distance(p))
     }
 
+    /// The segment `ab` as stretches with the clearance each must keep: the first (or last)
+    /// `RAMP` g with the need of the lower end, the rest with the higher one.
+    fn stretches(a: Point, b: Point) -> [(Point2<f64>, Point2<f64>, f64); 2] {
+        let (low, high) = (a.1.min(b.1), a.1.max(b.1));
+        let ab = b.0 - a.0;
+        let len = ab.norm();
+        let ramp = RAMP * (high - low);
+        // (NaN lengths too: one stretch, as before the ramp.)
+        if len.is_nan() || len <= ramp || high <= low {
+            return [(a.0, b.0, low), (b.0, b.0, low)];
+        }
+        let f = ramp / len;
+        if a.1 < b.1 {
+            let m = a.0 + ab * f;
+            [(a.0, m, low), (m, b.0, high)]
+        } else {
+            let m = b.0 - ab * f;
+            [(a.0, m, high), (m, b.0, low)]
+        }
+    }
+
     /// True if the segment `ab` keeps the required clearance of its ends.
     fn segment(&self, a: Point, b: Point) -> bool {
-        let need = a.1.min(b.1);
-        need > 0.0 && matches!(self.obstacles.segment_clear(a.0, b.0, need), Ok(true))
+        Self::stretches(a, b).iter().all(|&(p, q, need)| {
+            need > 0.0 && matches!(self.obstacles.segment_clear(p, q, need), Ok(true))
+        })
     }
 
     /// How much more than its required clearance the segment `ab` keeps (negative where it
     /// comes too close), capped at `cap`.
     fn slack(&self, a: Point, b: Point, cap: f64) -> f64 {
-        let need = a.1.min(b.1);
-        self.obstacles.segment_distance_within(a.0, b.0, need + cap) - need
+        Self::stretches(a, b)
+            .iter()
+            .map(|&(p, q, need)| self.obstacles.segment_distance_within(p, q, need + cap) - need)
+            .fold(f64::INFINITY, f64::min)
     }
 }
 
