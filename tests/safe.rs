@@ -206,11 +206,11 @@ fn maze() {
         &run("maze", g, queries(), 1),
         Documented {
             lattice_paths: 60,
-            plain_only: 1,
+            plain_only: 2,
             no_slack: 0,
             certified: 60,
             collide: [48, 42, 46],
-            median_ratio: 0.12,
+            median_ratio: 0.126,
         },
     );
 }
@@ -226,7 +226,7 @@ fn turtlebot3_world() {
             no_slack: 0,
             certified: 60,
             collide: [6, 31, 10],
-            median_ratio: 0.103,
+            median_ratio: 0.12,
         },
     );
 }
@@ -258,7 +258,7 @@ fn arena() {
             no_slack: 0,
             certified: 60,
             collide: [32, 22, 25],
-            median_ratio: 0.048,
+            median_ratio: 0.062,
         },
     );
 }
@@ -292,7 +292,7 @@ fn maze512() {
             no_slack: 0,
             certified: 47,
             collide: [47, 46, 47],
-            median_ratio: 0.201,
+            median_ratio: 0.215,
         },
     );
 }
@@ -309,7 +309,7 @@ fn room64() {
             no_slack: 0,
             certified: 60,
             collide: [59, 59, 57],
-            median_ratio: 0.074,
+            median_ratio: 0.068,
         },
     );
 }

@@ -654,15 +654,21 @@ fn through_gaps(
     let ends = obstacles.distance(a).min(obstacles.distance(b));
     let delta = options.safety_margin();
     let budget = GeodesicOptions::default().with_max_work(GAP_WORK);
-    [delta / 4.0, delta / 16.0].into_iter().find_map(|slack| {
+    // The tighter slack only where the wider one finds no way through the gap: a route
+    // that is merely not shorter with δ/4 is not taken with δ/16 either (it was, on the
+    // bundled maze's setting 1, once the lattice route's curve got 1 % shorter: 5 rounds of
+    // refinement in 3 mm of slack, 174 anchors, 15 % more travel time).
+    for slack in [delta / 4.0, delta / 16.0] {
         // The ends may leave too little slack for any curve to use.
         let rho = (r + slack).min(ends);
         if rho - r <= delta / 64.0 {
             return None;
         }
-        let g = geodesic(planner, a, b, rho, &budget).ok()?;
-        shorter(g.length).then(|| (g.polyline((rho - r) / 8.0), rho))
-    })
+        if let Ok(g) = geodesic(planner, a, b, rho, &budget) {
+            return shorter(g.length).then(|| (g.polyline((rho - r) / 8.0), rho));
+        }
+    }
+    None
 }
 
 /// The sides of the robot's square window (side 2r) centred at `p` on which it overlaps

@@ -30,8 +30,8 @@ use crate::curve::DUPLICATE_TOLERANCE;
 /// leaves the polygon within 0.9 % of ρ of the corner's circle.
 const SPLIT_ANGLE: f64 = 15.0 * std::f64::consts::PI / 180.0;
 
-/// Rounding rounds: each halves the turn per vertex (90° → 22°).
-const ROUNDS: usize = 2;
+/// Rounding rounds: each halves the turn per vertex (90° → 11°).
+const ROUNDS: usize = 3;
 
 /// Sliding passes over the polyline per round (each slides only what its last moves
 /// unsettled).
@@ -54,6 +54,9 @@ struct Clear<'a> {
     rho: f64,
 }
 
+/// A piece of a segment, from, to, with the clearance it must keep.
+type Stretch = (Point2<f64>, Point2<f64>, f64);
+
 /// A segment from a point with clearance ρ − g (g > 0) keeps only ρ − g within `RAMP` g of
 /// it: it leaves the wall at ≥ 30° on average.
 const RAMP: f64 = 2.0;
@@ -65,29 +68,30 @@ impl Clear<'_> {
     }
 
     /// The segment `ab` as stretches with the clearance each must keep: the first (or last)
-    /// `RAMP` g with the need of the lower end, the rest with the higher one.
-    fn stretches(a: Point, b: Point) -> [(Point2<f64>, Point2<f64>, f64); 2] {
+    /// `RAMP` g with the need of the lower end, the rest with the higher one; one stretch
+    /// with the lower need where the needs are equal or the segment is shorter than that.
+    fn stretches(a: Point, b: Point) -> [Option<Stretch>; 2] {
         let (low, high) = (a.1.min(b.1), a.1.max(b.1));
         let ab = b.0 - a.0;
         let len = ab.norm();
         let ramp = RAMP * (high - low);
         // (NaN lengths too: one stretch, as before the ramp.)
         if len.is_nan() || len <= ramp || high <= low {
-            return [(a.0, b.0, low), (b.0, b.0, low)];
+            return [Some((a.0, b.0, low)), None];
         }
         let f = ramp / len;
         if a.1 < b.1 {
             let m = a.0 + ab * f;
-            [(a.0, m, low), (m, b.0, high)]
+            [Some((a.0, m, low)), Some((m, b.0, high))]
         } else {
             let m = b.0 - ab * f;
-            [(a.0, m, high), (m, b.0, low)]
+            [Some((a.0, m, high)), Some((m, b.0, low))]
         }
     }
 
     /// True if the segment `ab` keeps the required clearance of its ends.
     fn segment(&self, a: Point, b: Point) -> bool {
-        Self::stretches(a, b).iter().all(|&(p, q, need)| {
+        Self::stretches(a, b).iter().flatten().all(|&(p, q, need)| {
             need > 0.0 && matches!(self.obstacles.segment_clear(p, q, need), Ok(true))
         })
     }
@@ -97,6 +101,7 @@ impl Clear<'_> {
     fn slack(&self, a: Point, b: Point, cap: f64) -> f64 {
         Self::stretches(a, b)
             .iter()
+            .flatten()
             .map(|&(p, q, need)| self.obstacles.segment_distance_within(p, q, need + cap) - need)
             .fold(f64::INFINITY, f64::min)
     }
@@ -319,9 +324,14 @@ fn dirty(f: Flag) -> Flag {
 }
 
 /// Step 3: gives every vertex turning by more than [`SPLIT_ANGLE`] two (fresh) neighbours on its
-/// segments, a quarter of the shorter segment away (at most ρ): the polyline is unchanged
+/// segments, a quarter of the shorter segment away (at most ρ/2): the polyline is unchanged
 /// (so still clear), and the next slides round the corner with three vertices instead of
-/// one. Returns whether any vertex was split.
+/// one. (At most ρ, a corner where two corridors with no slack meet kept its vertex: its new
+/// neighbours lay inside the corridors, where a segment cannot tilt, and the curve turned
+/// 90° within 6 cm, 5/r; at most ρ/2 they lie in the crossing. With a third round, so that
+/// wide corners are still wrapped closely, the quality benchmark's largest max |κ| fell
+/// from 5.0/r to 1.9/r, the largest length/geodesic from 1.058 to 1.047.) Returns whether
+/// any vertex was split.
 fn split(path: &[Point], clear: &Clear) -> Option<(Vec<Point>, Vec<Flag>)> {
     let mut out = Vec::with_capacity(3 * path.len());
     let mut fresh = Vec::with_capacity(3 * path.len());
@@ -337,7 +347,7 @@ fn split(path: &[Point], clear: &Clear) -> Option<(Vec<Point>, Vec<Flag>)> {
             fresh.push(Flag::Settled);
             continue;
         }
-        let d = (0.25 * u.norm().min(t.norm())).min(clear.rho);
+        let d = (0.25 * u.norm().min(t.norm())).min(0.5 * clear.rho);
         let p = v - u.normalize() * d;
         let q = v + t.normalize() * d;
         // On the segments, so they keep what those segments keep.
@@ -440,7 +450,7 @@ mod tests {
         let got = length(&taut);
         assert!(got >= geodesic - 1e-6, "{got} < {geodesic}");
         // The polygon keeps each corner's circle within ρ(1 − cos(θ/2)) for a turn θ per
-        // vertex (22.5° after two rounds): a few millimetres in all.
+        // vertex (11° after three rounds): a few millimetres in all.
         assert!(
             got <= geodesic + 0.02 * rho,
             "{got} vs {geodesic}: {taut:?}"
