@@ -207,7 +207,55 @@ pub(super) fn heuristic(x: usize, y: usize, goal: (usize, usize)) -> (u32, u32) 
     (dx.max(dy) - dx.min(dy), dx.min(dy))
 }
 
+/// A [`Searcher`]'s buffers without the lattice: what a lattice keeps between its searches
+/// (see [`SearchLattice::find_path_with`](super::SearchLattice::find_path_with)).
+pub(super) struct Scratch {
+    state: Vec<NodeState>,
+    generation: u32,
+    heap: MinHeap,
+    buckets: BucketQueue,
+    ties: Vec<u32>,
+}
+
+impl std::fmt::Debug for Scratch {
+    /// The sizes only (a lattice's `Debug` need not list a million node states).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Scratch")
+            .field("states", &self.state.len())
+            .field("generation", &self.generation)
+            .finish_non_exhaustive()
+    }
+}
+
 impl<'a> Searcher<'a> {
+    /// A searcher for `lattice` on the buffers of an earlier one: the same results as
+    /// [`Searcher::new`] (each search starts a new generation and clears its open lists),
+    /// without allocating and zeroing the state again. Buffers of another size are dropped.
+    pub(super) fn with_scratch(lattice: &'a SearchLattice, scratch: Option<Scratch>) -> Self {
+        match scratch {
+            Some(s) if s.state.len() == lattice.feasible.len() => Searcher {
+                lattice,
+                state: s.state,
+                generation: s.generation,
+                heap: s.heap,
+                buckets: s.buckets,
+                ties: s.ties,
+            },
+            _ => Searcher::new(lattice),
+        }
+    }
+
+    /// The buffers, for the next [`Searcher::with_scratch`].
+    pub(super) fn into_scratch(self) -> Scratch {
+        Scratch {
+            state: self.state,
+            generation: self.generation,
+            heap: self.heap,
+            buckets: self.buckets,
+            ties: self.ties,
+        }
+    }
+
     /// Allocates the search state for `lattice` (16 bytes per window position, zeroed: on
     /// most systems the memory is only committed where a search goes).
     pub fn new(lattice: &'a SearchLattice) -> Self {

@@ -1,7 +1,10 @@
 //! The search lattice: which robot-window positions of a map are feasible, and snapping to them.
 
+use std::sync::{Mutex, PoisonError};
+
 use nalgebra::{Point2, Vector2};
 
+use super::astar::Scratch;
 use super::jps::BitLines;
 use super::{LatticePath, SearchAlgorithm, Searcher};
 use crate::error::{End, Error, Result, positive};
@@ -21,7 +24,7 @@ pub const SNAP_RADIUS_CELLS: f64 = 2.0;
 pub type Node = [usize; 2];
 
 /// The search lattice of one map for one robot size: which window positions are feasible.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct SearchLattice {
     origin: Point2<f64>,
     map_size: Vector2<f64>,
@@ -36,6 +39,31 @@ pub struct SearchLattice {
     /// The same, packed 64 per word by rows and by columns, for the jump scans of JPS.
     pub(super) rows: BitLines,
     pub(super) cols: BitLines,
+    /// The buffers of the latest search, reused by the next (a planner re-plans on the same
+    /// lattices: allocating and zeroing the state was 6 % of a safe re-plan); kept only for
+    /// lattices of at most [`SCRATCH_NODES`] positions, so a big map's memory is as before.
+    scratch: Mutex<Option<Scratch>>,
+}
+
+/// The most window positions of a lattice that keeps its search buffers between searches
+/// (16 bytes each: 16 MiB).
+const SCRATCH_NODES: usize = 1 << 20;
+
+impl Clone for SearchLattice {
+    fn clone(&self) -> Self {
+        SearchLattice {
+            origin: self.origin,
+            map_size: self.map_size,
+            cell_size: self.cell_size,
+            window: self.window,
+            nx: self.nx,
+            ny: self.ny,
+            feasible: self.feasible.clone(),
+            rows: self.rows.clone(),
+            cols: self.cols.clone(),
+            scratch: Mutex::new(None),
+        }
+    }
 }
 
 impl SearchLattice {
@@ -166,6 +194,7 @@ impl SearchLattice {
             feasible,
             rows,
             cols,
+            scratch: Mutex::new(None),
         })
     }
 
@@ -276,7 +305,19 @@ impl SearchLattice {
     ) -> Result<LatticePath> {
         let s = self.snap_end(start, End::Start)?;
         let g = self.snap_end(goal, End::Goal)?;
-        Searcher::new(self).search(algorithm, s, g)
+        // A search panicking elsewhere while holding the lock leaves no buffers to reuse.
+        let taken = self
+            .scratch
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .take();
+        let mut searcher = Searcher::with_scratch(self, taken);
+        let path = searcher.search(algorithm, s, g);
+        if self.feasible.len() <= SCRATCH_NODES {
+            *self.scratch.lock().unwrap_or_else(PoisonError::into_inner) =
+                Some(searcher.into_scratch());
+        }
+        path
     }
 
     fn snap_end(&self, p: Point2<f64>, end: End) -> Result<Node> {
@@ -453,5 +494,48 @@ pub(super) mod tests {
             SearchLattice::new(&g, 5.0, 1.0),
             Err(Error::EmptyMap { .. })
         ));
+    }
+
+    /// A lattice reuses its search buffers: every search on it, in any order, with either
+    /// algorithm, finds exactly the path of a fresh searcher (oracle: `Searcher::new` on the
+    /// same lattice), including after failures (blocked ends, no path).
+    #[test]
+    fn reused_buffers_find_what_fresh_ones_do() {
+        let g = grid(
+            &[
+                "..........#.........",
+                "..####....#...###...",
+                "..#.......#.....#...",
+                "..#...#########.#...",
+                "......#.........#...",
+                "####..#..######.....",
+                "......#.......#..##.",
+                "..#####..###..#.####",
+                "..........#.....#...",
+                "######....#..####...",
+            ],
+            0.1,
+        );
+        let lat = SearchLattice::point_robot(&g);
+        let mut rng = fastrand::Rng::with_seed(14);
+        let mut found = 0;
+        for _ in 0..400 {
+            let mut p = || Point2::new(rng.f64() * 2.0, rng.f64() * 1.0);
+            let (a, b) = (p(), p());
+            let algorithm = if rng.bool() {
+                SearchAlgorithm::Jps
+            } else {
+                SearchAlgorithm::AStar
+            };
+            let reused = lat.find_path_with(a, b, algorithm);
+            let fresh = match (lat.snap_end(a, End::Start), lat.snap_end(b, End::Goal)) {
+                (Ok(s), Ok(t)) => Searcher::new(&lat).search(algorithm, s, t),
+                (Err(e), _) | (_, Err(e)) => Err(e),
+            };
+            found += usize::from(fresh.is_ok());
+            assert_eq!(format!("{reused:?}"), format!("{fresh:?}"), "{a} → {b}");
+        }
+        // Both outcomes occur (the pocket at the bottom right is closed).
+        assert!(found > 100 && found < 400, "{found}");
     }
 }
