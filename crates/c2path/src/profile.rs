@@ -381,15 +381,19 @@ pub fn speed_profile(samples: &[Sample], options: &ProfileOptions) -> Result<Pro
 fn sample_caps(samples: &[Sample], options: &ProfileOptions) -> Vec<f64> {
     let n = samples.len();
     let half_track = options.wheel_separation / 2.0;
-    let rate = |i: usize, j: usize| crate::curve::turning_rate(samples[i], samples[j]);
+    // The turning rate between each pair of neighbours, once (both samples read it).
+    let turns: Vec<f64> = samples
+        .windows(2)
+        .map(|w| crate::curve::turning_rate(w[0], w[1]))
+        .collect();
     (0..n)
         .map(|i| {
             let mut kappa = samples[i].curvature.abs();
             if i > 0 {
-                kappa = kappa.max(rate(i - 1, i));
+                kappa = kappa.max(turns[i - 1]);
             }
             if i + 1 < n {
-                kappa = kappa.max(rate(i, i + 1));
+                kappa = kappa.max(turns[i]);
             }
             let (lo, hi) = (i.saturating_sub(1), (i + 1).min(n - 1));
             let rate =

@@ -16,9 +16,9 @@ pub use bezier::CubicBezier;
 pub use curvature::{CurvatureMax, SplineCurvatureMax};
 pub use metrics::{CurveMetrics, curve_metrics};
 pub(crate) use quadrature::gauss_length;
-pub(crate) use sample::check_samples;
 #[cfg(test)]
 pub(crate) use sample::samples_from;
 pub use sample::{MAX_SAMPLE_TURN, MAX_SAMPLES, Sample, sample, sample_at, turning_rate};
-pub(crate) use spline::distinct;
+pub(crate) use sample::{check_samples, sample_with_peaks};
 pub use spline::{DUPLICATE_TOLERANCE, MAX_ANCHORS, MAX_COORDINATE, Spline, heading_vector};
+pub(crate) use spline::{distinct, peak_of};

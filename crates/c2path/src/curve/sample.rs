@@ -1,6 +1,7 @@
 //! Points of a curve at equal arc-length steps: what controllers, charts and metrics read.
 
 use super::arclength::ArcLengthTable;
+use super::curvature::CurvatureMax;
 use super::spline::Spline;
 use crate::error::{Error, Result, finite, positive};
 
@@ -69,6 +70,18 @@ const MAX_EXTRA_PER_SEGMENT: usize = 64;
 ///
 /// [`CubicBezier::max_abs_curvature`]: crate::CubicBezier::max_abs_curvature
 pub fn sample(spline: &Spline, table: &ArcLengthTable, step: f64) -> Result<Vec<Sample>> {
+    sample_with_peaks(spline, table, step, &spline.segment_peaks())
+}
+
+/// [`sample`] with the segments' largest |κ| already known (`peaks[i]` is segment i's
+/// [`CubicBezier::max_abs_curvature`](crate::CubicBezier::max_abs_curvature)): the planner
+/// reports the curve's maximum from the same values.
+pub(crate) fn sample_with_peaks(
+    spline: &Spline,
+    table: &ArcLengthTable,
+    step: f64,
+    peaks: &[CurvatureMax],
+) -> Result<Vec<Sample>> {
     positive("sample step", step)?;
     let total = table.total_length();
     let n = (total / step).floor();
@@ -84,8 +97,7 @@ pub fn sample(spline: &Spline, table: &ArcLengthTable, step: f64) -> Result<Vec<
     let mut out = Vec::with_capacity(n + 2);
     let mut walker = table.walker();
     let mut extra: Vec<(f64, usize, f64)> = Vec::new();
-    for (seg, b) in spline.segments().iter().enumerate() {
-        let peak = b.max_abs_curvature();
+    for (seg, &peak) in peaks.iter().enumerate() {
         // (A NaN or infinite peak counts as sharp.)
         if peak.value * step <= MAX_SAMPLE_TURN {
             continue;
@@ -182,7 +194,15 @@ pub fn sample_at(spline: &Spline, table: &ArcLengthTable, s: f64) -> Result<Samp
 /// angle difference taken the short way round (a cusp, where the tangent reverses between
 /// them, turns by π).
 pub fn turning_rate(a: Sample, b: Sample) -> f64 {
-    let d = (b.heading - a.heading).rem_euclid(std::f64::consts::TAU);
+    use std::f64::consts::TAU;
+    let d = b.heading - a.heading;
+    // `rem_euclid` without its `%` where that is exact (|d| < 2π, as between two headings
+    // of atan2): the same value, without the software fmod.
+    let d = if d.abs() < TAU {
+        if d < 0.0 { d + TAU } else { d }
+    } else {
+        d.rem_euclid(TAU)
+    };
     let d = if d > std::f64::consts::PI {
         std::f64::consts::TAU - d
     } else {
@@ -234,6 +254,32 @@ pub(crate) fn samples_from(s: &[f64], curvature: &[f64]) -> Vec<Sample> {
 #[cfg(all(test, feature = "serde"))]
 mod tests {
     use super::*;
+
+    /// `turning_rate` takes the short way round exactly as `rem_euclid` does (oracle: the
+    /// formula with `rem_euclid`), for heading differences inside and beyond ±2π.
+    #[test]
+    fn turning_rate_is_the_rem_euclid_formula() {
+        use std::f64::consts::{PI, TAU};
+        let oracle = |a: Sample, b: Sample| {
+            let d = (b.heading - a.heading).rem_euclid(TAU);
+            let d = if d > PI { TAU - d } else { d };
+            d / (b.s - a.s)
+        };
+        let mut rng = fastrand::Rng::with_seed(16);
+        let at = |s: f64, heading: f64| Sample::from([s, 0.0, 0.0, heading, 0.0]);
+        let mut cases = vec![(0.0, TAU), (TAU, 0.0), (-PI, PI), (PI, -PI), (0.0, -0.0)];
+        cases.extend(
+            (0..10_000).map(|_| ((rng.f64() - 0.5) * 4.0 * PI, (rng.f64() - 0.5) * 4.0 * PI)),
+        );
+        for (h0, h1) in cases {
+            let (a, b) = (at(0.0, h0), at(0.01, h1));
+            assert_eq!(
+                turning_rate(a, b).to_bits(),
+                oracle(a, b).to_bits(),
+                "{h0} {h1}"
+            );
+        }
+    }
 
     #[test]
     fn a_sample_is_the_cli_array() {

@@ -12,7 +12,7 @@
 use nalgebra::{Point2, Vector2};
 
 use super::bezier::CubicBezier;
-use super::curvature::SplineCurvatureMax;
+use super::curvature::{CurvatureMax, SplineCurvatureMax};
 use crate::error::{Error, Result, finite};
 
 /// Anchors closer than this (in metres) count as the same point.
@@ -257,26 +257,40 @@ impl Spline {
     /// # Performance
     /// O(n), allocation-free; about 0.1–1 µs per segment.
     pub fn max_abs_curvature_at(&self) -> SplineCurvatureMax {
-        let mut best = SplineCurvatureMax {
-            value: 0.0,
-            segment: 0,
-            u: 0.0,
-        };
-        for (segment, s) in self.segments.iter().enumerate() {
-            let m = s.max_abs_curvature();
-            if m.value > best.value {
-                best = SplineCurvatureMax {
-                    value: m.value,
-                    segment,
-                    u: m.u,
-                };
-                if m.value == f64::INFINITY {
-                    break;
-                }
+        peak_of(self.segments.iter().map(CubicBezier::max_abs_curvature))
+    }
+
+    /// Every segment's [`CubicBezier::max_abs_curvature`], in order: what
+    /// [`peak_of`] and the sampler read, computed once for both.
+    pub(crate) fn segment_peaks(&self) -> Vec<CurvatureMax> {
+        self.segments
+            .iter()
+            .map(CubicBezier::max_abs_curvature)
+            .collect()
+    }
+}
+
+/// The largest of the segments' `peaks` (in order) as [`Spline::max_abs_curvature_at`] gives
+/// it: the first segment on ties, `+∞` ends the scan.
+pub(crate) fn peak_of(peaks: impl IntoIterator<Item = CurvatureMax>) -> SplineCurvatureMax {
+    let mut best = SplineCurvatureMax {
+        value: 0.0,
+        segment: 0,
+        u: 0.0,
+    };
+    for (segment, m) in peaks.into_iter().enumerate() {
+        if m.value > best.value {
+            best = SplineCurvatureMax {
+                value: m.value,
+                segment,
+                u: m.u,
+            };
+            if m.value == f64::INFINITY {
+                break;
             }
         }
-        best
     }
+    best
 }
 
 impl TryFrom<Vec<CubicBezier>> for Spline {

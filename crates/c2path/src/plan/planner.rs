@@ -8,9 +8,12 @@ use nalgebra::Point2;
 use super::ends::{self, Turn};
 use super::options::{PlanOptions, Pose};
 use super::report::{Plan, SearchStats};
-use super::safe::safe_smooth;
+use super::safe::safe_smooth_measured;
 use crate::clearance::{ClearanceReport, Obstacles, TOUCH_TOLERANCE};
-use crate::curve::{ArcLengthTable, DUPLICATE_TOLERANCE, MAX_ANCHORS, MAX_SAMPLES, Spline, sample};
+use crate::curve::{
+    ArcLengthTable, DUPLICATE_TOLERANCE, MAX_ANCHORS, MAX_SAMPLES, Spline, peak_of,
+    sample_with_peaks,
+};
 use crate::error::{End, Error, Result};
 use crate::map::OccupancyGrid;
 use crate::profile::speed_profile;
@@ -148,7 +151,7 @@ impl Planner {
     /// Plans a C² path from `start` to `goal`.
     ///
     /// Runs the paper's pipeline: A\* over the robot-sized window gives waypoints; the chosen
-    /// [`Method`] picks the anchors (the safe method: see [`safe_smooth`]); the C² PCBC is
+    /// [`Method`] picks the anchors (the safe method: see [`safe_smooth`](crate::safe_smooth)); the C² PCBC is
     /// fitted through them with the start and goal headings; the result is checked for
     /// clearance, measured, sampled and given its speed profile.
     ///
@@ -160,9 +163,9 @@ impl Planner {
     /// many cells.
     pub fn plan(&self, start: Pose, goal: Pose, options: &PlanOptions) -> Result<Plan> {
         check_sample_step(start, goal, options)?;
-        let (smoothed, safe) = match options.method() {
+        let (smoothed, safe, table) = match options.method() {
             Method::Safe => {
-                let outcome = safe_smooth(self, start, goal, options)?;
+                let (outcome, table) = safe_smooth_measured(self, start, goal, options)?;
                 let smoothed = Smoothed {
                     search: outcome.search,
                     waypoints: outcome.waypoints,
@@ -170,9 +173,9 @@ impl Planner {
                     clearance: outcome.clearance,
                     turns: outcome.turns,
                 };
-                (smoothed, Some(outcome.report))
+                (smoothed, Some(outcome.report), table)
             }
-            method => (self.paper_method(method, start, goal, options)?, None),
+            method => (self.paper_method(method, start, goal, options)?, None, None),
         };
         let Smoothed {
             search,
@@ -181,19 +184,24 @@ impl Planner {
             clearance,
             turns,
         } = smoothed;
-        let table = ArcLengthTable::new(&spline, options.accuracy())?;
-        if let Some(limit) = options.max_curvature() {
-            let peak = spline.max_abs_curvature_at();
-            if peak.value > limit || peak.value.is_nan() {
-                return Err(Error::CurvatureBound {
-                    limit,
-                    best: peak.value,
-                    at: table.length_at(peak.segment, peak.u).unwrap_or(0.0),
-                });
-            }
+        let table = match table {
+            Some(table) => table,
+            None => ArcLengthTable::new(&spline, options.accuracy())?,
+        };
+        // Each segment's exact max |κ| once: the bound, the samples and the report read it.
+        let peaks = spline.segment_peaks();
+        let peak = peak_of(peaks.iter().copied());
+        if let Some(limit) = options.max_curvature()
+            && (peak.value > limit || peak.value.is_nan())
+        {
+            return Err(Error::CurvatureBound {
+                limit,
+                best: peak.value,
+                at: table.length_at(peak.segment, peak.u).unwrap_or(0.0),
+            });
         }
         let sample_step = options.sample_step_for(table.total_length());
-        let samples = sample(&spline, &table, sample_step)?;
+        let samples = sample_with_peaks(&spline, &table, sample_step, &peaks)?;
         let mut profile = speed_profile(&samples, options.profile())?;
         // The turns in place: the robot starts driving after the start turn and arrives
         // after the goal turn.
@@ -214,7 +222,7 @@ impl Planner {
             search,
             waypoints,
             anchors: spline.anchors(),
-            max_abs_curvature: spline.max_abs_curvature(),
+            max_abs_curvature: peak.value,
             length: table.total_length(),
             spline,
             sample_step,

@@ -234,6 +234,17 @@ pub fn safe_smooth(
     goal: Pose,
     options: &PlanOptions,
 ) -> Result<SafeOutcome> {
+    safe_smooth_measured(planner, start, goal, options).map(|(outcome, _)| outcome)
+}
+
+/// [`safe_smooth`], with the curve's arc-length table where the method measured the curve
+/// (the planner measures it once, not twice).
+pub(super) fn safe_smooth_measured(
+    planner: &Planner,
+    start: Pose,
+    goal: Pose,
+    options: &PlanOptions,
+) -> Result<(SafeOutcome, Option<ArcLengthTable>)> {
     planner.check_query(start, goal, options)?;
     let r = options.robot_radius();
     let front_end = options.front_end();
@@ -309,7 +320,7 @@ pub fn safe_smooth(
             shortest,
         ) {
             let slack = rho - r;
-            if let Ok(candidate) = smooth(1.0, rho - slack / 8.0, &route)
+            if let Ok(mut candidate) = smooth(1.0, rho - slack / 8.0, &route)
                 && candidate.clearance.certified
                 && candidate.length(options)? < (1.0 - MAX_DETOUR) * length
             {
@@ -345,19 +356,21 @@ pub fn safe_smooth(
         clearance,
         mut report,
         turns,
+        table,
     } = best;
     report.front_end = front_end;
     report.margin = margin;
     report.pushed = pushed;
     report.through_gap = through_gap;
-    Ok(SafeOutcome {
+    let outcome = SafeOutcome {
         search: SearchStats::of(algorithm, &lattice, &path),
         waypoints,
         spline,
         clearance,
         report,
         turns,
-    })
+    };
+    Ok((outcome, table))
 }
 
 /// One smoothing of the safe method's path: taut at r + `widen` δ (the taut front end), the
@@ -384,6 +397,8 @@ struct Smoothed {
     clearance: ClearanceReport,
     report: SafeReport,
     turns: Vec<Turn>,
+    /// The curve's arc-length table, once [`Smoothed::length`] has measured it.
+    table: Option<ArcLengthTable>,
 }
 
 impl Smoothed {
@@ -393,8 +408,14 @@ impl Smoothed {
     }
 
     /// The curve's length (m), to the options' accuracy (eq. 15–16).
-    fn length(&self, options: &PlanOptions) -> Result<f64> {
-        Ok(ArcLengthTable::new(&self.spline, options.accuracy())?.total_length())
+    fn length(&mut self, options: &PlanOptions) -> Result<f64> {
+        if self.table.is_none() {
+            self.table = Some(ArcLengthTable::new(&self.spline, options.accuracy())?);
+        }
+        Ok(self
+            .table
+            .as_ref()
+            .map_or(0.0, ArcLengthTable::total_length))
     }
 
     /// True if the curve is certified and its |κ| is at most `limit` everywhere.
@@ -460,6 +481,7 @@ impl Smoothing<'_> {
             clearance,
             report,
             turns: ends.turns,
+            table: None,
         })
     }
 }
@@ -572,9 +594,10 @@ fn taut_search(
             },
         });
     };
+    let waypoints =
+        |f: &(Arc<SearchLattice>, LatticePath, f64)| f.1.waypoints(a, b, f.0.cell_size());
     let taut_length = |f: &(Arc<SearchLattice>, LatticePath, f64)| {
-        let w = f.1.waypoints(a, b, f.0.cell_size());
-        taut::length(&taut::pull(&w, planner.obstacles(), r, r + f.2))
+        taut::length(&taut::pull(&waypoints(f), planner.obstacles(), r, r + f.2))
     };
     let mut least = None;
     let i = (0..found.len())
@@ -582,10 +605,15 @@ fn taut_search(
             let cost = found[i].1.cost;
             i == k
                 || cost <= (1.0 + MAX_DETOUR) * shortest
-                || (cost < shortest / (1.0 - LATTICE_DETOUR)
-                    && taut_length(&found[i])
-                        <= (1.0 + MAX_DETOUR)
-                            * *least.get_or_insert_with(|| taut_length(&found[k])))
+                || (cost < shortest / (1.0 - LATTICE_DETOUR) && {
+                    // The same test as `taut_length(i) ≤ (1 + MAX_DETOUR) · taut_length(k)`,
+                    // decided as soon as a rounding round of the pull is within it.
+                    let bound =
+                        (1.0 + MAX_DETOUR) * *least.get_or_insert_with(|| taut_length(&found[k]));
+                    let f = &found[i];
+                    taut::length_below(&waypoints(f), planner.obstacles(), r, r + f.2, bound)
+                        <= bound
+                })
         })
         .unwrap_or(k);
     let (lattice, path, margin) = found.swap_remove(i);
@@ -645,7 +673,8 @@ fn through_gaps(
     }
     let obstacles = planner.obstacles();
     let shorter = |l: f64| l < (1.0 - MAX_DETOUR) * length;
-    if !shorter(taut::length(&taut::pull(&w, obstacles, r, 0.0))) {
+    let bound = (1.0 - MAX_DETOUR) * length;
+    if !shorter(taut::length_below(&w, obstacles, r, 0.0, bound)) {
         return None;
     }
     let ends = obstacles.distance(a).min(obstacles.distance(b));

@@ -69,6 +69,37 @@ impl Clear<'_> {
         let need = a.1.min(b.1);
         self.obstacles.segment_distance_within(a.0, b.0, need + cap) - need
     }
+
+    /// `min(slack(a, q, cap), slack(q, b, cap))`, the segment that was the closer last time
+    /// (`closer_b`, updated) measured first and the other only as far as it can still lower
+    /// that (a smaller cap prunes more of the descent). The same value: a cap `x` with
+    /// `x − need ≥ first` gives `min(d, x) − need ≥ first` exactly where the full cap gives a
+    /// value ≥ `first` (subtraction rounds monotonically), and `d` itself wherever `d < x`.
+    fn slack_pair(&self, a: Point, q: Point, b: Point, cap: f64, closer_b: &mut bool) -> f64 {
+        let (near, far) = if *closer_b {
+            ((q, b), (a, q))
+        } else {
+            ((a, q), (q, b))
+        };
+        let first = self.slack(near.0, near.1, cap);
+        let need = far.0.1.min(far.1.1);
+        let full = need + cap;
+        let mut x = first + need;
+        let second = if x.is_finite() && x < full {
+            while x - need < first {
+                x = x.next_up();
+            }
+            self.obstacles
+                .segment_distance_within(far.0.0, far.1.0, x.min(full))
+                - need
+        } else {
+            self.slack(far.0, far.1, cap)
+        };
+        if second < first {
+            *closer_b = !*closer_b;
+        }
+        first.min(second)
+    }
 }
 
 /// The lattice path `waypoints` (start, lattice positions, goal) pulled taut at clearance
@@ -80,6 +111,40 @@ pub(super) fn pull(
     obstacles: &Obstacles,
     rho: f64,
     known: f64,
+) -> Vec<Point2<f64>> {
+    pull_until(waypoints, obstacles, rho, known, |_| false)
+}
+
+/// The length of the lattice path `waypoints` pulled taut at `rho` (as [`pull`]), or, where
+/// the pull gets below `bound` before its last rounding round, the length it had then: each
+/// round only shortens the polyline (a split keeps it, a slide or a removal shortens it), so
+/// the result decides `taut length ≤ bound` (and `< bound`) as the full pull would, without
+/// the remaining rounds. The early length is below `bound` by more than the rounding of the
+/// lengths.
+pub(super) fn length_below(
+    waypoints: &[Point2<f64>],
+    obstacles: &Obstacles,
+    rho: f64,
+    known: f64,
+    bound: f64,
+) -> f64 {
+    let early = bound * (1.0 - 1e-9);
+    let mut below = None;
+    let taut = pull_until(waypoints, obstacles, rho, known, |l| {
+        below = (l <= early).then_some(l);
+        below.is_some()
+    });
+    below.unwrap_or_else(|| length(&taut))
+}
+
+/// [`pull`], asking `stop` with the polyline's length after each rounding round; `true` ends
+/// the pull there.
+fn pull_until(
+    waypoints: &[Point2<f64>],
+    obstacles: &Obstacles,
+    rho: f64,
+    known: f64,
+    mut stop: impl FnMut(f64) -> bool,
 ) -> Vec<Point2<f64>> {
     let clear = Clear { obstacles, rho };
     let last = waypoints.len().saturating_sub(1);
@@ -120,6 +185,9 @@ pub(super) fn pull(
             if !slide(&mut path, &mut flags, &clear) {
                 break;
             }
+        }
+        if round < ROUNDS && stop(path.windows(2).map(|w| (w[1].0 - w[0].0).norm()).sum()) {
+            break;
         }
     }
     path.into_iter().map(|p| p.0).collect()
@@ -216,10 +284,8 @@ fn slide(path: &mut Vec<Point>, flags: &mut Vec<Flag>, clear: &Clear) -> bool {
         let length = |p: Point2<f64>| (p - a.0).norm() + (b.0 - p).norm();
         let cap = clear.rho;
         // The slack of the two segments with the vertex at `p`: ≥ 0 where it may go.
-        let slack = |p: Point2<f64>| {
-            let q = (p, v.1);
-            clear.slack(a, q, cap).min(clear.slack(q, b, cap))
-        };
+        let mut closer_b = false;
+        let mut slack = |p: Point2<f64>| clear.slack_pair(a, (p, v.1), b, cap, &mut closer_b);
         let mut best = (length(v.0), v.0);
         for target in targets.into_iter().flatten() {
             // All the way if nothing is in between, else the last feasible point of a
@@ -414,5 +480,74 @@ mod tests {
             got <= geodesic + 0.02 * rho,
             "{got} vs {geodesic}: {taut:?}"
         );
+    }
+
+    /// A map of a few blocks, 4 m × 2 m at 0.05 m.
+    fn blocks() -> Obstacles {
+        let mut g = OccupancyGrid::filled(80, 40, 0.05, Point2::origin(), Occupancy::Free).unwrap();
+        for (x0, y0, x1, y1) in [
+            (10, 5, 16, 30),
+            (30, 12, 44, 20),
+            (55, 0, 58, 22),
+            (60, 28, 70, 34),
+        ] {
+            for iy in y0..y1 {
+                for ix in x0..x1 {
+                    g.set(ix, iy, Occupancy::Occupied);
+                }
+            }
+        }
+        Obstacles::new(&g)
+    }
+
+    /// The pair slack with the shortened second search is bit for bit the minimum of the two
+    /// slacks (oracle: both measured with the full cap), whichever segment goes first.
+    #[test]
+    fn the_pair_slack_is_the_least_of_both() {
+        let obstacles = blocks();
+        let clear = Clear {
+            obstacles: &obstacles,
+            rho: 0.25,
+        };
+        let mut rng = fastrand::Rng::with_seed(13);
+        let mut point = || {
+            let p = Point2::new(rng.f64() * 4.0, rng.f64() * 2.0);
+            (p, clear.need(p))
+        };
+        for k in 0..3000 {
+            let (a, q, b) = (point(), point(), point());
+            let oracle = clear.slack(a, q, 0.25).min(clear.slack(q, b, 0.25));
+            let mut closer_b = k % 2 == 0;
+            let got = clear.slack_pair(a, q, b, 0.25, &mut closer_b);
+            assert_eq!(got.to_bits(), oracle.to_bits(), "{a:?} {q:?} {b:?}");
+        }
+    }
+
+    /// `length_below` decides `taut length ≤ bound` (and `<`) as the full pull does (oracle:
+    /// `length(pull(…))`), and is that length wherever it is not below the bound.
+    #[test]
+    fn length_below_decides_as_the_full_pull() {
+        let obstacles = blocks();
+        let mut rng = fastrand::Rng::with_seed(15);
+        for _ in 0..60 {
+            // A random staircase between two points, on a 0.05 m lattice.
+            let mut p = Point2::new(0.2 + rng.f64() * 0.2, 0.2 + rng.f64() * 1.6);
+            let mut w = vec![p];
+            for _ in 0..rng.usize(20..80) {
+                let step = [(0.05, 0.0), (0.05, 0.05), (0.05, -0.05), (0.0, 0.05)][rng.usize(0..4)];
+                p = Point2::new((p.x + step.0).min(3.9), (p.y + step.1).clamp(0.1, 1.9));
+                w.push(p);
+            }
+            let full = length(&pull(&w, &obstacles, 0.1, 0.0));
+            for scale in [0.9, 0.99, 0.999, 1.0, 1.001, 1.01, 1.1] {
+                let bound = full * scale;
+                let got = length_below(&w, &obstacles, 0.1, 0.0, bound);
+                assert_eq!(got <= bound, full <= bound, "{scale}");
+                assert_eq!(got < bound, full < bound, "{scale}");
+                if got >= bound {
+                    assert_eq!(got.to_bits(), full.to_bits());
+                }
+            }
+        }
     }
 }
