@@ -34,7 +34,9 @@ pub struct Planner {
 /// radius, the cell size and the safety margin, and building one (an erosion of the map, two
 /// summed-area tables) was a quarter of a safe re-plan on the bundled maze. Four cover the
 /// plain and the inflated lattice of two settings; only lattices a plan used are kept, so a
-/// plan's peak memory is what it was without them.
+/// plan's peak memory is what it was without them, but for the search buffers a lattice of
+/// at most 2²⁰ positions keeps for its next search (16 bytes a position, committed only where
+/// a search went).
 pub const LATTICE_CACHE: usize = 4;
 
 /// A lattice's settings: robot radius, cell size and margin, as bits (equal iff identical).
