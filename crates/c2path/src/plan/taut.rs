@@ -121,7 +121,8 @@ impl Clear<'_> {
         let need = far.0.1.min(far.1.1);
         let full = need + cap;
         let mut x = first + need;
-        let second = if x.is_finite() && x < full {
+        // (A segment with a ramp, ends of different needs, is measured in full.)
+        let second = if x.is_finite() && x < full && far.0.1 == far.1.1 {
             while x - need < first {
                 x = x.next_up();
             }
