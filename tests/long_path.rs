@@ -105,3 +105,26 @@ fn regression_keeps_the_output_of_the_full_scan_on_the_serpentine() {
     assert!(scan.len() > 40, "{}", scan.len());
     assert_eq!(plan.anchors, scan);
 }
+
+/// Before: on the 1024² px serpentine (12.9 km) the safe plan was not certified (506
+/// violations, two at every U-turn, 15 s of refinement rounds and the dense fallback; from
+/// 768² px on): the taut polyline was given at most 125 000 evenly spaced points, 10 cm
+/// apart here, which cut the corners it rounds round each wall end at r + δ by more than δ.
+/// Now every vertex is kept (`taut::resample_long`), and the first curve is certified.
+#[test]
+fn safe_is_certified_on_the_13_km_serpentine() {
+    let (grid, start, goal) = serpentine(1024);
+    let planner = Planner::new(grid);
+    let options = PlanOptions::default().with_robot_radius(SERPENTINE_RADIUS);
+    let plan = planner.plan(start, goal, &options).unwrap();
+    assert!(plan.length > 12_800.0, "{}", plan.length);
+    assert!(
+        plan.clearance.certified,
+        "{:?}",
+        plan.clearance.violations.len()
+    );
+    assert!(plan.clearance.violations.is_empty());
+    assert!(plan.clearance.min_distance >= SERPENTINE_RADIUS - c2path::TOUCH_TOLERANCE);
+    let report = plan.safe.unwrap();
+    assert_eq!((report.rounds, report.fallback), (0, false));
+}

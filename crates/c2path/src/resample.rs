@@ -160,22 +160,25 @@ pub fn regression_search(
 /// without scanning every later waypoint.
 ///
 /// The scan of each jump skips whole index ranges of waypoints that no clear segment can
-/// reach. A range whose waypoints lie in the disk of centre `c` and radius `ρ` around is
-/// unseen from `a` if some point `q = a + s (c − a)`, `s ∈ [0, 1]`, has
-/// `distance(q) < r − ρ s` (minus the touch tolerance and a rounding slack): for any `b` of
-/// the range, the point `a + s (b − a)` of the segment `ab` is within `ρ s` of `q`, so it is
-/// closer than `r` to an obstacle (the distance is 1-Lipschitz) and `ab` is not clear. The
-/// ranges are the nodes of a binary tree over the waypoint indices, searched from the right;
-/// a range that is not proven unseen is split, and single waypoints are tested with the
-/// exact `segment_clear`. The farthest visible waypoint is therefore the one the full scan
-/// finds, and the output is identical (`tests::fast_regression_matches_the_scan`).
+/// reach. The ranges are the nodes of a binary tree over the waypoint indices, each with the
+/// bounding box of its waypoints, searched depth-first from the right; a range is skipped
+/// when [`unseen`] proves that no segment from the current waypoint `a` to its box keeps
+/// the clearance `r` (a point near the ray to the box's centre closer to an obstacle than
+/// the box is wide, or one obstacle that every segment to the box passes within `r` of),
+/// else it is split, and single waypoints are tested with the exact `segment_clear`. Only
+/// ranges proven unseen are skipped, so the first visible leaf is the farthest visible
+/// waypoint, the one the full scan finds, and the output is identical
+/// (`tests::fast_regression_matches_the_scan`, on random maps, points and radii).
 ///
 /// # Performance
-/// On the 1024² px serpentine of `c2path_suite::serpentine` (13 km, 515 637 waypoints at
-/// r = 0.025 m) the regression plan took 17 s where the full scan took 127 s (release CLI,
-/// both on the shared machine at load ≈ 9): the walls beside each kept waypoint prove far
-/// ranges unseen. It is not O(n log n) in general: the worst case is still the scan's
-/// `n(n−1)/2` visibility tests (a range is only skipped when proven unseen).
+/// O(log n) nodes per range the jump must rule out, plus a bounded number of distance
+/// queries per node. On the 1024² px serpentine of `c2path_suite::serpentine` (13 km,
+/// 515 637 waypoints at r = 0.025 m) the search visits 15 467 nodes for its 508 jumps and
+/// takes 84 ms (the full scan: 127 s; the disk witness alone: 2.9 M nodes, 10 s): the wall
+/// beyond each corridor, remembered as a blocker for the jump, rules out everything behind
+/// it at once. No exact method can promise O(n log n) on every map: the output depends on
+/// every later waypoint, and a map can hide each of them from each kept one behind a
+/// different obstacle, so the worst case stays the scan's `n(n−1)/2` segment tests.
 pub(crate) fn regression_search_clear(
     waypoints: &[Point2<f64>],
     obstacles: &Obstacles,
@@ -190,8 +193,10 @@ pub(crate) fn regression_search_clear(
     let mut out = vec![first];
     let mut i = 0;
     let mut stack = Vec::new();
+    let mut blockers = Vec::new();
     while i + 1 < waypoints.len() {
         let a = waypoints[i];
+        blockers.clear();
         let mut next = i + 1;
         // Depth-first, right child on top: the first visible leaf is the farthest.
         stack.clear();
@@ -208,8 +213,7 @@ pub(crate) fn regression_search_clear(
                 }
                 continue;
             }
-            let (c, rho) = tree.circle(node);
-            if unseen(obstacles, a, c, rho, r) {
+            if unseen(obstacles, a, &tree.corners(node), r, &mut blockers) {
                 continue;
             }
             stack.push(2 * node);
@@ -264,27 +268,54 @@ impl RangeTree {
         (lo, lo + width - 1)
     }
 
-    /// A disk holding `node`'s waypoints: the centre of its box and half its diagonal.
-    fn circle(&self, node: usize) -> (Point2<f64>, f64) {
+    /// The corners of the box of `node`'s waypoints: lower left, lower right, upper left,
+    /// upper right (not finite for an empty node).
+    fn corners(&self, node: usize) -> [Point2<f64>; 4] {
         let [x0, y0, x1, y1] = self.boxes[node];
-        let c = Point2::new(0.5 * (x0 + x1), 0.5 * (y0 + y1));
-        (c, 0.5 * (x1 - x0).hypot(y1 - y0))
+        [(x0, y0), (x1, y0), (x0, y1), (x1, y1)].map(|(x, y)| Point2::new(x, y))
     }
 }
 
-/// True if no segment from `a` to a point of the disk (`c`, `rho`) clears the obstacles for
-/// the robot disk of radius `r` (see [`regression_search_clear`]): a witness point
-/// `q = a + s (c − a)` with `distance(q) < r − TOUCH_TOLERANCE − ρ s − slack`, looked for by
-/// sphere tracing along `a → c` (a bounded number of steps; not finding one only costs time).
-fn unseen(obstacles: &Obstacles, a: Point2<f64>, c: Point2<f64>, rho: f64, r: f64) -> bool {
+/// True if no segment from `a` to a point of the box `corners` (a node's waypoints) clears
+/// the obstacles for the robot disk of radius `r` (see [`regression_search_clear`]): one of
+/// `blockers` (obstacles that shadowed other nodes from `a`) shadows it, or a witness is
+/// found along the ray `a → c` (`c` the centre of the box, `ρ` half its diagonal) by
+/// sphere tracing (a bounded number of steps; not finding one only costs time):
+///
+/// * a point `q = a + s (c − a)` with `distance(q) < r − TOUCH_TOLERANCE − ρ s − slack`:
+///   for any waypoint `b` of the node, `a + s (b − a)` is within `ρ s` of `q`, so closer
+///   than `r` to an obstacle (the distance is 1-Lipschitz);
+/// * the obstacle nearest such a `q` shadows the whole box ([`Obstacles::shadows`]): some
+///   `a + s (box − a)` lies within `r − TOUCH_TOLERANCE − slack` of it. A wall between `a`
+///   and a node stretched along it (a corridor's waypoints) proves the node unseen at once,
+///   where the disk around it would be far too large.
+fn unseen(
+    obstacles: &Obstacles,
+    a: Point2<f64>,
+    corners: &[Point2<f64>; 4],
+    r: f64,
+    blockers: &mut Vec<Option<u32>>,
+) -> bool {
     // The slack covers rounding in q and in the exact distances (far above both).
     let limit = r - TOUCH_TOLERANCE - 1e-7;
+    let [lo, _, _, hi] = *corners;
+    let c = Point2::new(0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y));
+    let rho = 0.5 * (hi - lo).norm();
     if !(rho.is_finite() && limit > 0.0) {
         return false;
     }
+    // The obstacles that shadowed other nodes from `a` first, most recent first.
+    if let Some(k) = blockers
+        .iter()
+        .rposition(|&near| obstacles.shadows(near, a, corners, limit))
+    {
+        let near = blockers.remove(k);
+        blockers.push(near);
+        return true;
+    }
     let d = c - a;
     let len = d.norm();
-    // Beyond s = limit / ρ no witness can exist.
+    // Beyond s = limit / ρ no point witness can exist.
     let s_max = if rho > 0.0 {
         (limit / rho).min(1.0)
     } else {
@@ -296,21 +327,43 @@ fn unseen(obstacles: &Obstacles, a: Point2<f64>, c: Point2<f64>, rho: f64, r: f6
         return false;
     }
     let mut s = 0.0;
+    let mut tried = None;
     for _ in 0..48 {
         let q = a + d * s;
-        let f = obstacles.distance(q) - (limit - rho * s);
-        if f < 0.0 {
+        let (distance, near) = obstacles.nearest_obstacle(q);
+        let f = distance - (limit - rho * s);
+        if s <= s_max && f < 0.0 {
             return true;
         }
-        // A step that cannot jump over a witness, but at least 1/64 of the way: missing one
-        // only means the range is split and searched further.
-        s += (f / lipschitz).max(s_max / 64.0);
-        if s > s_max {
+        if distance < limit && tried != Some(near) && !blockers.contains(&near) {
+            if obstacles.shadows(near, a, corners, limit) {
+                if blockers.len() == BLOCKERS {
+                    blockers.remove(0);
+                }
+                blockers.push(near);
+                return true;
+            }
+            tried = Some(near);
+        }
+        // Within s_max a step that cannot jump over a point witness, but at least 1/64 of
+        // the way; beyond, sphere tracing of the ray (at least limit/2 a step) for the
+        // obstacles it passes.
+        let step = if s < s_max {
+            (f / lipschitz).max(s_max / 64.0)
+        } else {
+            distance.max(0.5 * limit) / len.max(f64::MIN_POSITIVE)
+        };
+        s += step;
+        if s > 1.0 {
             return false;
         }
     }
     false
 }
+
+/// How many obstacles that shadowed nodes from the current waypoint [`unseen`] tries on the
+/// next nodes before it looks for others.
+const BLOCKERS: usize = 8;
 
 #[cfg(test)]
 mod tests {
@@ -357,27 +410,49 @@ mod tests {
         assert!(regression_search(&[], |_, _| true).is_empty());
     }
 
+    /// Asserts that the fast search keeps the waypoints the full scan keeps; their count.
+    fn matches_the_scan(
+        points: &[Point2<f64>],
+        obstacles: &Obstacles,
+        r: f64,
+        case: usize,
+    ) -> usize {
+        let scan = regression_search(points, |a, b| {
+            matches!(obstacles.segment_clear(a, b, r), Ok(true))
+        });
+        assert_eq!(
+            regression_search_clear(points, obstacles, r),
+            scan,
+            "case {case}"
+        );
+        scan.len()
+    }
+
+    /// A `w` × `h` map of pixels `res` wide, each blocked with probability `density`.
+    fn noise(
+        rng: &mut fastrand::Rng,
+        w: usize,
+        h: usize,
+        res: f64,
+        density: f64,
+    ) -> crate::map::OccupancyGrid {
+        let blocked: Vec<bool> = (0..w * h).map(|_| rng.f64() < density).collect();
+        crate::map::OccupancyGrid::from_blocked(w, h, res, Point2::origin(), blocked).unwrap()
+    }
+
     /// The fast search against the full scan it replaced (the oracle): on random maps of
     /// blocks, random waypoint sequences (free points anywhere, so segments between them are
     /// visible or not in every pattern, far ones too) and several radii, the kept waypoints
     /// are identical.
     #[test]
     fn fast_regression_matches_the_scan() {
-        use crate::map::OccupancyGrid;
         let mut rng = fastrand::Rng::with_seed(0x16_0004);
         let (mut kept_total, mut most) = (0, 0);
         for case in 0..200 {
             let (w, h) = (rng.usize(8..40), rng.usize(8..40));
             let res = [0.05, 0.1, 0.2][case % 3];
             let density = 0.1 + rng.f64() * 0.3;
-            let grid = OccupancyGrid::from_blocked(
-                w,
-                h,
-                res,
-                Point2::origin(),
-                (0..w * h).map(|_| rng.f64() < density),
-            )
-            .unwrap();
+            let grid = noise(&mut rng, w, h, res, density);
             let obstacles = Obstacles::new(&grid);
             let r = res * [0.3, 0.5, 1.0, 2.0][rng.usize(0..4)];
             let size = grid.size();
@@ -385,18 +460,69 @@ mod tests {
                 .map(|_| Point2::new(rng.f64() * size.x, rng.f64() * size.y))
                 .filter(|&p| obstacles.distance(p) >= r)
                 .collect();
-            let scan = regression_search(&points, |a, b| {
-                matches!(obstacles.segment_clear(a, b, r), Ok(true))
-            });
-            assert_eq!(
-                regression_search_clear(&points, &obstacles, r),
-                scan,
-                "case {case}"
-            );
-            kept_total += scan.len();
-            most = most.max(scan.len());
+            let kept = matches_the_scan(&points, &obstacles, r, case);
+            kept_total += kept;
+            most = most.max(kept);
         }
         // The cases are not trivial: many waypoints kept, not only the ends.
         assert!(kept_total > 600 && most >= 10, "{kept_total} {most}");
+    }
+
+    /// The same on lattice-like paths (random 8-neighbour walks through the free space, as
+    /// A\* gives them, the walls beside them proving whole ranges unseen) and on a noisy map
+    /// (more than 2¹⁶ rectangles: grouped BVH leaves): identical to the full scan.
+    #[test]
+    fn fast_regression_matches_the_scan_on_walks_and_noisy_maps() {
+        let mut rng = fastrand::Rng::with_seed(0x16_0406);
+        let (mut kept_total, mut most) = (0, 0);
+        for case in 0..41 {
+            let noisy = case == 40;
+            let (w, h) = if noisy {
+                (700, 700)
+            } else {
+                (rng.usize(10..60), rng.usize(10..60))
+            };
+            let res = [0.05, 0.1, 0.2][case % 3];
+            let density = if noisy { 0.3 } else { 0.15 + rng.f64() * 0.3 };
+            let grid = noise(&mut rng, w, h, res, density);
+            let obstacles = Obstacles::new(&grid);
+            if noisy {
+                assert!(
+                    obstacles.rect_count() > 1 << 16,
+                    "{}",
+                    obstacles.rect_count()
+                );
+            }
+            let r = res * [0.2, 0.4, 0.5][rng.usize(0..3)];
+            let free = |p: Point2<f64>| grid.contains(p) && obstacles.distance(p) >= r;
+            let size = grid.size();
+            let Some(mut p) = (0..1000)
+                .map(|_| Point2::new(rng.f64() * size.x, rng.f64() * size.y))
+                .find(|&p| free(p))
+            else {
+                continue;
+            };
+            let mut walk = vec![p];
+            let mut heading = rng.usize(0..8);
+            for _ in 0..rng.usize(50..600) {
+                // Mostly straight on, sometimes a turn, as a lattice path runs.
+                if rng.u8(0..6) == 0 {
+                    heading = (heading + [1, 7, 2, 6][rng.usize(0..4)]) % 8;
+                }
+                let angle = heading as f64 * std::f64::consts::FRAC_PI_4;
+                let q = p + nalgebra::Vector2::new(angle.cos(), angle.sin()) * res * 0.5;
+                if free(q) {
+                    walk.push(q);
+                    p = q;
+                } else {
+                    heading = rng.usize(0..8);
+                }
+            }
+            let kept = matches_the_scan(&walk, &obstacles, r, case);
+            kept_total += kept;
+            most = most.max(kept);
+        }
+        // Not trivial: walks of 50 to 500 steps wander round the blocks.
+        assert!(kept_total > 150 && most >= 8, "{kept_total} {most}");
     }
 }

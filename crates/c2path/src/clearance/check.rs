@@ -178,9 +178,15 @@ pub(super) struct Checker<'a> {
 impl Checker<'_> {
     fn run(&mut self, r: f64) -> ClearanceReport {
         let runs = self.classify();
-        let mut offsets = Vec::with_capacity(self.segments.len());
+        // The arc length of every segment, only where there are violations to place (a
+        // tenth of a long certified plan's time went into these 10⁻¹² lengths).
+        let mut offsets = Vec::with_capacity(if runs.is_empty() {
+            0
+        } else {
+            self.segments.len()
+        });
         let mut total = 0.0;
-        for s in self.segments {
+        for s in self.segments.iter().filter(|_| !runs.is_empty()) {
             offsets.push(total);
             total += arc_length(s, 0.0, 1.0);
         }

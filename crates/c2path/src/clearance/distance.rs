@@ -43,21 +43,22 @@ fn point_segment_distance(c: Vector, a: Vector, b: Vector) -> f64 {
 
 /// True if segment `ab` meets the closed rectangle (Liang–Barsky clipping).
 fn segment_meets_rect(a: Vector, b: Vector, rect: &Aabb) -> bool {
-    let d = b - a;
-    let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
-    for (p, dp, lo, hi) in [
-        (a.x, d.x, rect.mins.x, rect.maxs.x),
-        (a.y, d.y, rect.mins.y, rect.maxs.y),
-    ] {
+    clip(a, b - a, rect.mins, rect.maxs, &mut (0.0, 1.0))
+}
+
+/// Liang–Barsky clipping: narrows `t` to the parameters where `a + t d` lies in the closed
+/// box `[lo, hi]` (infinite bounds allowed); false if none is left.
+pub(super) fn clip(a: Vector, d: Vector, lo: Vector, hi: Vector, t: &mut (f64, f64)) -> bool {
+    for (p, dp, lo, hi) in [(a.x, d.x, lo.x, hi.x), (a.y, d.y, lo.y, hi.y)] {
         if dp == 0.0 {
             if p < lo || p > hi {
                 return false;
             }
         } else {
             let (ta, tb) = ((lo - p) / dp, (hi - p) / dp);
-            t0 = t0.max(ta.min(tb));
-            t1 = t1.min(ta.max(tb));
-            if t0 > t1 {
+            t.0 = t.0.max(ta.min(tb));
+            t.1 = t.1.min(ta.max(tb));
+            if t.0 > t.1 {
                 return false;
             }
         }

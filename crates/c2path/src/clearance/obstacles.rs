@@ -7,7 +7,7 @@ use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy, BvhNode};
 use parry2d_f64::query::PointQuery;
 
 use super::TOUCH_TOLERANCE;
-use super::distance::{aabb_aabb_distance, aabb_point_distance, hull_rect_distance, v};
+use super::distance::{aabb_aabb_distance, aabb_point_distance, clip, hull_rect_distance, v};
 use crate::error::{Result, finite, positive};
 use crate::map::{Occupancy, OccupancyGrid};
 
@@ -202,6 +202,89 @@ impl Obstacles {
         }
         let limit = r - TOUCH_TOLERANCE;
         Ok(self.hull_distance(&[v(a), v(b)], limit) >= limit)
+    }
+
+    /// [`Obstacles::distance`] of a finite point, and the obstacle attaining it: a BVH leaf,
+    /// or `None` for the map's outside.
+    pub(crate) fn nearest_obstacle(&self, p: Point2<f64>) -> (f64, Option<u32>) {
+        self.point_nearest(v(p), f64::INFINITY)
+    }
+
+    /// True if no segment from `a` to a point of `conv(corners)` (a box) keeps a clearance
+    /// above `limit` from the obstacle `near` (as [`Obstacles::nearest_obstacle`] names it),
+    /// shown on convex sets inside the points within `limit` of it — a rectangle grown by
+    /// `limit` along x, along y, or by `limit/√2` along both (each inside the rectangle grown
+    /// by the disk), or the half-plane within `limit` of one side of the map's outside: some
+    /// `s ∈ [0, 1]` puts the whole box `a + s (box − a)` inside one of them (four corners
+    /// inside put the box inside), or every segment to a corner crosses one grown
+    /// rectangle's side facing `a`.
+    pub(crate) fn shadows(
+        &self,
+        near: Option<u32>,
+        a: Point2<f64>,
+        corners: &[Point2<f64>; 4],
+        limit: f64,
+    ) -> bool {
+        let rays = corners.map(|c| v(c) - v(a));
+        // The corners' rays all inside the closed box [lo, hi] for a common s (each ray
+        // clipped, the intervals intersected).
+        let inside = |lo: Vector, hi: Vector| {
+            let mut s = (0.0, 1.0);
+            rays.iter().all(|&d| clip(v(a), d, lo, hi, &mut s))
+        };
+        // Every segment from `a` to a corner crosses one side of the closed box [lo, hi]
+        // that faces `a` (the corners beyond its line): then every segment to the box does,
+        // since where a segment meets that line is a linear-fractional function of its end,
+        // monotone in each coordinate, so extreme at the corners.
+        let crosses = |lo: Vector, hi: Vector| {
+            let a = v(a);
+            (0..2).any(|axis| {
+                let other = 1 - axis;
+                [
+                    (lo[axis], a[axis] < lo[axis]),
+                    (hi[axis], a[axis] > hi[axis]),
+                ]
+                .into_iter()
+                .any(|(line, faces)| {
+                    faces
+                        && corners.iter().all(|b| {
+                            let b = v(*b);
+                            let (da, db) = (line - a[axis], b[axis] - a[axis]);
+                            let beyond = if da > 0.0 {
+                                b[axis] >= line
+                            } else {
+                                b[axis] <= line
+                            };
+                            let at = a[other] + (b[other] - a[other]) * (da / db);
+                            beyond && at >= lo[other] && at <= hi[other]
+                        })
+                })
+            })
+        };
+        let grown = |r: &Aabb| {
+            let e = limit * std::f64::consts::FRAC_1_SQRT_2;
+            [(limit, 0.0), (0.0, limit), (e, e)].iter().any(|&(x, y)| {
+                let g = Vector::new(x, y);
+                let (lo, hi) = (r.mins - g, r.maxs + g);
+                inside(lo, hi) || crosses(lo, hi)
+            })
+        };
+        let Some(leaf) = near else {
+            let (m, inf) = (&self.map, f64::INFINITY);
+            return [
+                (Vector::new(-inf, -inf), Vector::new(m.mins.x + limit, inf)),
+                (Vector::new(m.maxs.x - limit, -inf), Vector::new(inf, inf)),
+                (Vector::new(-inf, -inf), Vector::new(inf, m.mins.y + limit)),
+                (Vector::new(-inf, m.maxs.y - limit), Vector::new(inf, inf)),
+            ]
+            .into_iter()
+            .any(|(lo, hi)| inside(lo, hi));
+        };
+        if self.starts.is_empty() {
+            return self.rects.get(leaf as usize).is_some_and(grown);
+        }
+        self.group(leaf)
+            .is_some_and(|group| group.iter().any(|c| grown(&self.world(c))))
     }
 
     /// Distance from `p` to the complement of the map's rectangle: 0 outside or on its border.
@@ -560,6 +643,72 @@ mod tests {
                 prop_assert!((obs.segment_distance(a, a) - obs.distance(a)).abs() < 1e-15);
             }
         }
+    }
+
+    /// `shadows` against brute force: wherever it says no segment from `a` to a box keeps a
+    /// clearance above `limit`, the exact distance of segments from `a` to the box's corners,
+    /// edges and inside (computed pixel by pixel) is at most `limit`. Random maps and the
+    /// noisy map in both leaf layouts, random boxes (points to whole map halves), the
+    /// obstacle nearest a random point or the map's outside; the cases are not trivial.
+    #[test]
+    fn shadows_is_sound_against_brute_force() {
+        use crate::map::OccupancyGrid;
+        let mut rng = fastrand::Rng::with_seed(0x16_0405);
+        let (mut shadowed, mut tried) = (0, 0);
+        for case in 0..120 {
+            let g = if case % 8 == 7 {
+                noisy_grid()
+            } else {
+                let (w, h) = (rng.usize(6..30), rng.usize(6..30));
+                let density = 0.05 + rng.f64() * 0.3;
+                OccupancyGrid::from_blocked(
+                    w,
+                    h,
+                    [0.05, 0.1, 0.5][case % 3],
+                    Point2::new(rng.f64() - 0.5, rng.f64() - 0.5),
+                    (0..w * h).map(|_| rng.f64() < density),
+                )
+                .unwrap()
+            };
+            let layouts = [
+                Obstacles::new(&g),
+                Obstacles::with_leaves_of(&g, merge_blocked(&g), GROUP),
+            ];
+            let point = |rng: &mut fastrand::Rng| map_point(&g, rng.f64(), rng.f64());
+            for obs in &layouts {
+                for _ in 0..40 {
+                    let a = point(&mut rng);
+                    let limit = g.resolution() * [0.2, 0.5, 1.0, 1.5][rng.usize(0..4)];
+                    let (p, q) = (point(&mut rng), point(&mut rng));
+                    let shrink = [1.0, 0.3, 0.05, 0.0][rng.usize(0..4)];
+                    let q = p + (q - p) * shrink;
+                    let (lo, hi) = (p.inf(&q), p.sup(&q));
+                    let corners = [(lo.x, lo.y), (hi.x, lo.y), (lo.x, hi.y), (hi.x, hi.y)]
+                        .map(|(x, y)| Point2::new(x, y));
+                    let near = if rng.u8(0..8) == 0 {
+                        None
+                    } else {
+                        obs.nearest_obstacle(point(&mut rng)).1
+                    };
+                    tried += 1;
+                    if !obs.shadows(near, a, &corners, limit) {
+                        continue;
+                    }
+                    shadowed += 1;
+                    for k in 0..12 {
+                        let (fx, fy) = match k {
+                            0..4 => ((k % 2) as f64, (k / 2) as f64),
+                            4..8 => (rng.f64(), f64::from(u8::from(k < 6))),
+                            _ => (rng.f64(), rng.f64()),
+                        };
+                        let b = Point2::new(lo.x + fx * (hi.x - lo.x), lo.y + fy * (hi.y - lo.y));
+                        let d = brute_segment_distance(&g, a, b);
+                        assert!(d <= limit + 1e-12, "case {case}: {a} → {b}: {d} > {limit}");
+                    }
+                }
+            }
+        }
+        assert!(shadowed > 1000 && shadowed < tried, "{shadowed} of {tried}");
     }
 
     #[test]

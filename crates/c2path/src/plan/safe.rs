@@ -436,7 +436,9 @@ impl Smoothing<'_> {
         // closer, one per lattice cell), so that the steps are short and its rounded corners
         // kept.
         let polyline = match front_end {
-            FrontEnd::Taut => taut::resample(&waypoints, self.cell.min(r / 4.0), MAX_ANCHORS / 8),
+            FrontEnd::Taut => {
+                taut::resample_long(&waypoints, self.cell.min(r / 4.0), MAX_ANCHORS / 8)
+            }
             FrontEnd::Lattice => waypoints.clone(),
         };
         let ((spline, clearance, report), ends) = ends::build(

@@ -361,10 +361,86 @@ pub(super) fn resample(pts: &[Point2<f64>], spacing: f64, max_gaps: usize) -> Ve
     out
 }
 
+/// [`resample`] where its steps fit in `max_gaps`; beyond (a long path: issue 16's 13 km
+/// serpentine asked for 2 × 10⁶ points at r/4), every vertex of `pts` is kept and each
+/// segment split into equal pieces of at most the least step ≥ `spacing` that keeps the
+/// count within `max_gaps` (or none if the vertices alone exceed it). Coarse equal steps
+/// would drop the vertices: at 10 cm they cut the rounded corners of a taut path hugging
+/// each wall end at ρ = r + δ by more than δ, and no curve through them could be certified.
+pub(super) fn resample_long(
+    pts: &[Point2<f64>],
+    spacing: f64,
+    max_gaps: usize,
+) -> Vec<Point2<f64>> {
+    let total = length(pts);
+    if total / spacing - 1e-9 <= max_gaps as f64 || pts.len() < 2 {
+        return resample(pts, spacing, max_gaps);
+    }
+    let lengths: Vec<f64> = pts.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
+    let pieces = |step: f64, len: f64| (len / step - 1e-9).ceil().max(1.0);
+    let count = |step: f64| lengths.iter().map(|&l| pieces(step, l)).sum::<f64>();
+    // The count falls as the step grows: bisect for the least step that fits.
+    let (mut lo, mut hi) = (spacing, total.max(spacing));
+    if count(hi) <= max_gaps as f64 {
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if count(mid) <= max_gaps as f64 {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+    }
+    let mut out = Vec::with_capacity(count(hi) as usize + 1);
+    out.push(pts[0]);
+    for (w, &len) in pts.windows(2).zip(&lengths) {
+        let k = pieces(hi, len) as usize;
+        out.extend((1..k).map(|j| w[0] + (w[1] - w[0]) * (j as f64 / k as f64)));
+        out.push(w[1]);
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::map::{Occupancy, OccupancyGrid};
+
+    /// Within the gap limit `resample_long` is `resample`; beyond it, every vertex is kept,
+    /// each segment is split into equal pieces no longer than one common step, the count
+    /// stays within the limit, and a step 1 % shorter would exceed it.
+    #[test]
+    fn resample_long_keeps_the_vertices_of_a_long_polyline() {
+        let mut rng = fastrand::Rng::with_seed(0x16_0407);
+        let pts: Vec<Point2<f64>> = (0..200)
+            .map(|i| Point2::new(f64::from(i) * 3.0 + rng.f64(), rng.f64() * 5.0))
+            .collect();
+        let total = length(&pts);
+        assert_eq!(resample_long(&pts, 1.0, 4000), resample(&pts, 1.0, 4000));
+        for max_gaps in [250, 400, 1000] {
+            let out = resample_long(&pts, 0.01, max_gaps);
+            assert!(out.len() - 1 <= max_gaps, "{}", out.len());
+            let mut k = 0;
+            let mut longest: f64 = 0.0;
+            for w in pts.windows(2) {
+                assert_eq!(out[k], w[0]);
+                let j = k + 1 + out[k + 1..].iter().position(|&p| p == w[1]).unwrap();
+                let piece = (w[1] - w[0]).norm() / (j - k) as f64;
+                for m in k..j {
+                    assert!(((out[m + 1] - out[m]).norm() - piece).abs() < 1e-9);
+                }
+                longest = longest.max(piece);
+                k = j;
+            }
+            assert_eq!(k, out.len() - 1);
+            let finer: usize = pts
+                .windows(2)
+                .map(|w| ((w[1] - w[0]).norm() / (0.99 * longest)).ceil().max(1.0) as usize)
+                .sum();
+            assert!(finer > max_gaps, "{max_gaps}: {finer}");
+            assert!(longest < total / 10.0);
+        }
+    }
 
     /// Around one square obstacle between start and goal, the taut path is the closed-form
     /// geodesic (tangent, arc of radius ρ, tangent) up to the polygon's tolerance, and it
