@@ -1,6 +1,6 @@
-//! Issue 16's long path: every method on the 1024² px serpentine maze (a 13 km path, 172 216
-//! lattice waypoints, `c2path_suite::serpentine`), on one planner (the lattice built once).
-//! Each plan takes about a second: few samples, over a long measurement.
+//! Issue 16's long path: every method on the 1024² px serpentine maze (a 13 km path, 515 637
+//! lattice waypoints at c = r, `c2path_suite::serpentine`), on one planner (the lattice built
+//! once). Each plan takes 0.1–1.5 s: few samples, over a long measurement.
 
 use std::hint::black_box;
 

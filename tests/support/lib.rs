@@ -199,7 +199,8 @@ pub const NEAR_WALL_CELL: f64 = 0.1;
 /// every 4th row (corridors 3 px = 15 cm wide) with a 6 px gap alternately at the right and
 /// at the left end, and a query from the bottom-left corner to the top-left one for a robot
 /// of radius [`SERPENTINE_RADIUS`]: the path runs the length of every corridor. At
-/// `size = 1024` that is 254 corridors of 51 m, a path of about 13 km (172 216 waypoints).
+/// `size = 1024` that is 254 corridors of 51 m, a path of about 13 km (515 637 lattice
+/// waypoints at the default cell size c = r).
 ///
 /// # Panics
 /// If `size` is below 16 or the map exceeds `MAX_MAP_CELLS`.
