@@ -53,7 +53,6 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 DOC = ROOT / "docs" / "python.md"
 BEGIN, END = "<!-- python_compare:begin -->", "<!-- python_compare:end -->"
 R = c2path.defaults()["robot_radius"]
-STEP = c2path.defaults()["sample_step"]
 
 
 # -- the PythonRobotics-style baseline --------------------------------------------------------
@@ -265,12 +264,12 @@ def calc_spline_course(x, y, ds=0.1):
     return rx, ry, ryaw, rk, s, sp
 
 
-def baseline(astar: AStarPlanner, start, goal, published=False):
+def baseline(astar: AStarPlanner, start, goal, step, published=False):
     search = astar.planning_as_published if published else astar.planning
     rx, ry = search(start[0], start[1], goal[0], goal[1])
     # The A* path runs between cell centres: from the start and to the goal themselves.
     rx[0], ry[0], rx[-1], ry[-1] = start[0], start[1], goal[0], goal[1]
-    return calc_spline_course(rx, ry, ds=STEP)
+    return calc_spline_course(rx, ry, ds=step)
 
 
 # -- the maps and queries -----------------------------------------------------------------------
@@ -306,11 +305,11 @@ def measure_c2path(planner, start, goal, repeats):
     return plan, statistics.median(walls), statistics.median(cores), statistics.median(overhead)
 
 
-def measure_baseline(astar, start, goal, repeats):
+def measure_baseline(astar, start, goal, step, repeats):
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
-        course = baseline(astar, start, goal)
+        course = baseline(astar, start, goal, step)
         times.append((time.perf_counter() - t0) * 1e3)
     return course, statistics.median(times)
 
@@ -326,9 +325,13 @@ def run(repeats: int, baseline_repeats: int):
         astar = AStarPlanner(blocked, grid.resolution, grid.origin, R)
         for start, goal in queries:
             plan, wall, core, overhead = measure_c2path(planner, start, goal, repeats)
-            course, base_ms = measure_baseline(astar, start, goal, baseline_repeats)
+            # The baseline samples at c2path's step for the same plan (`sample_step` in its
+            # JSON: the default grows only past 1 km). (Before: the core's default, which since
+            # issue 16 is None, and np.arange(0, L, None) steps by 1 m.)
+            step = plan.to_dict()["sample_step"]
+            course, base_ms = measure_baseline(astar, start, goal, step, baseline_repeats)
             t0 = time.perf_counter()
-            baseline(astar, start, goal, published=True)
+            baseline(astar, start, goal, step, published=True)
             published_ms = (time.perf_counter() - t0) * 1e3
             sp = course[5]
             check = planner.check_curve(sp.bezier_segments(), robot_radius=R)
