@@ -122,73 +122,64 @@ pub(super) struct Ends {
     pub turns: Vec<Turn>,
 }
 
-/// Where the turned ends of a path may point: the chord over `reach` (m,
-/// [`PlanOptions::end_reach`]) along the path, kept off the walls at an end closer to them
-/// than r + δ.
-#[derive(Debug, Clone, Copy)]
-pub(super) struct EndDirections {
-    reach: f64,
-    /// At the start and the goal, if that end is within r + δ of a wall: the unit normal of
-    /// the distance field there (pointing away from the wall).
-    normals: [Option<Vector2<f64>>; 2],
-}
-
-impl EndDirections {
-    /// For the path `path` among `obstacles`.
-    pub(super) fn new(path: &[Point2<f64>], obstacles: &Obstacles, options: &PlanOptions) -> Self {
-        let r = options.robot_radius();
-        let tight = r + options.safety_margin();
-        let normal = |p: Option<&Point2<f64>>| {
-            let p = *p?;
-            // A NaN distance (a NaN pose never gets here) counts as clear.
-            if obstacles.distance(p).partial_cmp(&tight) != Some(std::cmp::Ordering::Less) {
-                return None;
-            }
-            // Central differences of the exact distance (smooth off the medial axis).
-            let h = r * 1e-4;
-            let d = |dx: f64, dy: f64| obstacles.distance(p + Vector2::new(dx, dy));
-            let g = Vector2::new(d(h, 0.0) - d(-h, 0.0), d(0.0, h) - d(0.0, -h));
-            let n = g.norm();
-            (n > 0.0 && n.is_finite()).then(|| g / n)
-        };
-        EndDirections {
-            reach: options.end_reach(),
-            normals: [normal(path.first()), normal(path.last())],
-        }
+/// The directions (rad) the curve leaves the start along and reaches the goal along after
+/// a turn, for the path `path` among `obstacles`: each end's chord of [`leg_heading`] over
+/// [`PlanOptions::end_reach`], unless that end is within r + δ of a wall and the chord points
+/// into it — then its projection on the wall's tangent. At an end with (almost) no slack, a
+/// curve that leaves towards the wall is inside the clearance at once: on the TurtleBot3 map
+/// a goal at exactly r reached along the chord, 9° into the wall, was reached from 0.08 mm
+/// inside it. (0 for a path of fewer than two points.)
+pub(super) fn end_legs(
+    path: &[Point2<f64>],
+    obstacles: &Obstacles,
+    options: &PlanOptions,
+) -> [f64; 2] {
+    if path.len() < 2 {
+        return [0.0; 2];
     }
-
-    /// The direction (rad) the curve leaves the start (`k = 0`) or reaches the goal
-    /// (`k = 1`) along, after a turn: the chord of [`leg_heading`], unless that points into
-    /// the wall the end is close to — then its projection on the wall's tangent. At an end
-    /// with (almost) no slack, a curve that leaves towards the wall is inside the clearance
-    /// at once: on the TurtleBot3 map a goal at exactly r reached along the chord, 9° into
-    /// the wall, was reached from 0.08 mm inside it.
-    pub(super) fn heading(&self, path: &[Point2<f64>], k: usize) -> f64 {
-        let leg = leg_heading(path, k == 0, self.reach);
-        let Some(n) = self.normals[k] else {
-            return leg;
+    let r = options.robot_radius();
+    let tight = r + options.safety_margin();
+    [0, 1].map(|k| {
+        let (p, from_start) = if k == 0 {
+            (path[0], true)
+        } else {
+            (path[path.len() - 1], false)
         };
+        let leg = leg_heading(path, from_start, options.end_reach());
+        // A NaN distance (a NaN pose never gets here) counts as clear.
+        if obstacles.distance(p).partial_cmp(&tight) != Some(std::cmp::Ordering::Less) {
+            return leg;
+        }
+        // The unit normal of the distance field (away from the wall), by central
+        // differences of the exact distance (smooth off the medial axis).
+        let h = r * 1e-4;
+        let d = |dx: f64, dy: f64| obstacles.distance(p + Vector2::new(dx, dy));
+        let g = Vector2::new(d(h, 0.0) - d(-h, 0.0), d(0.0, h) - d(0.0, -h));
+        if !(g.norm() > 0.0 && g.norm().is_finite()) {
+            return leg;
+        }
+        let n = g / g.norm();
         // The way out of the end: forwards at the start, backwards at the goal.
-        let out = heading_vector(leg) * if k == 0 { 1.0 } else { -1.0 };
+        let sign = if from_start { 1.0 } else { -1.0 };
+        let out = heading_vector(leg) * sign;
         let into = out.dot(&n);
         if into >= 0.0 {
             return leg;
         }
-        let t = out - n * into;
-        let t = if k == 0 { t } else { -t };
+        let t = (out - n * into) * sign;
         if t.norm() > 0.0 { t.y.atan2(t.x) } else { leg }
-    }
+    })
 }
 
 /// The ends of a path along the polyline `path` (start to goal) with a turn in place at the
 /// ends `turn` says (start, goal) — where the requested heading is not the leg's already —
-/// each along the direction `directions` give.
+/// each along its direction of `legs` ([`end_legs`]).
 pub(super) fn with_turns(
     path: &[Point2<f64>],
     start_heading: f64,
     goal_heading: f64,
     turn: [bool; 2],
-    directions: &EndDirections,
+    legs: [f64; 2],
     profile: &ProfileOptions,
 ) -> Ends {
     let mut ends = Ends {
@@ -199,13 +190,13 @@ pub(super) fn with_turns(
     if path.len() < 2 {
         return ends;
     }
-    let leg = directions.heading(path, 0);
+    let leg = legs[0];
     if turn[0] && angle_between(start_heading, leg).abs() > SAME_HEADING {
         ends.start_heading = leg;
         ends.turns
             .push(Turn::new(End::Start, start_heading, leg, profile));
     }
-    let leg = directions.heading(path, 1);
+    let leg = legs[1];
     if turn[1] && angle_between(leg, goal_heading).abs() > SAME_HEADING {
         ends.goal_heading = leg;
         ends.turns
@@ -228,7 +219,7 @@ pub(super) fn faster_to_turn(
     curve: &Spline,
     path: &[Point2<f64>],
     spacing: f64,
-    directions: &EndDirections,
+    legs: [f64; 2],
     max_curvature: f64,
     accuracy: f64,
     profile: &ProfileOptions,
@@ -283,11 +274,10 @@ pub(super) fn faster_to_turn(
         ends.dedup_by(|b, a| b.s <= a.s);
         let heading = part.segments()[0].heading(0.0);
         // The path's direction at this end, seen from the end (backwards at the goal).
-        let own = directions.heading(path, k);
         let leg = if k == 0 {
-            own
+            legs[0]
         } else {
-            own + std::f64::consts::PI
+            legs[1] + std::f64::consts::PI
         };
         let angle = angle_between(heading, leg);
         if angle.abs() <= SAME_HEADING {
@@ -319,7 +309,7 @@ pub(super) fn faster_to_turn(
 /// by the options' [`EndTurns`]: turned or not as asked, or, for [`EndTurns::Auto`], built
 /// first along both headings and then again with turns wherever [`faster_to_turn`] says so.
 /// `curve` names the curve inside what `make` returns; `obstacles` keep the turned ends off
-/// the walls ([`EndDirections`]).
+/// the walls ([`end_legs`]).
 pub(super) fn build<T>(
     path: &[Point2<f64>],
     start_heading: f64,
@@ -330,14 +320,14 @@ pub(super) fn build<T>(
     mut make: impl FnMut(&Ends) -> Result<T>,
 ) -> Result<(T, Ends)> {
     let mode = options.end_turns();
-    let directions = EndDirections::new(path, obstacles, options);
+    let legs = end_legs(path, obstacles, options);
     let profile = options.profile();
     let ends = with_turns(
         path,
         start_heading,
         goal_heading,
         [mode == EndTurns::Rotate; 2],
-        &directions,
+        legs,
         profile,
     );
     let first = make(&ends)?;
@@ -348,7 +338,7 @@ pub(super) fn build<T>(
         curve(&first),
         path,
         options.spacing(),
-        &directions,
+        legs,
         options.end_curvature(),
         options.accuracy(),
         profile,
@@ -356,13 +346,6 @@ pub(super) fn build<T>(
     if turn == [false; 2] {
         return Ok((first, ends));
     }
-    let ends = with_turns(
-        path,
-        start_heading,
-        goal_heading,
-        turn,
-        &directions,
-        profile,
-    );
+    let ends = with_turns(path, start_heading, goal_heading, turn, legs, profile);
     Ok((make(&ends)?, ends))
 }

@@ -677,8 +677,8 @@ fn through_gaps(
         return None;
     }
     let obstacles = planner.obstacles();
-    let shorter = |l: f64| l < (1.0 - MAX_DETOUR) * length;
     let bound = (1.0 - MAX_DETOUR) * length;
+    let shorter = |l: f64| l < bound;
     if !shorter(taut::length_below(&w, obstacles, r, 0.0, bound)) {
         return None;
     }
