@@ -39,13 +39,18 @@ fn refused(args: &[&str], what: &str, kind: &str) {
 
 const POSE: [&str; 4] = ["--start", "1,1,0", "--goal", "2,1,0"];
 
+/// `c2path plan MAP` with a valid query is refused: [`refused`].
+fn plan_refused(map: &str, what: &str, kind: &str) {
+    let mut args = vec!["plan", map];
+    args.extend(POSE);
+    refused(&args, what, kind);
+}
+
 #[test]
 fn fifo_maps_are_refused_before_opening() {
     for name in ["m.png", "m.pgm", "m.map", "m.yaml"] {
         let map = fifo(&format!("fifo-{name}"));
-        let mut args = vec!["plan", map.as_str()];
-        args.extend(POSE);
-        refused(&args, &map, "a FIFO");
+        plan_refused(map.as_str(), &map, "a FIFO");
         refused(
             &["geodesic", &map, "--start", "1,1", "--goal", "2,1"],
             &map,
@@ -57,17 +62,11 @@ fn fifo_maps_are_refused_before_opening() {
     let link = scratch_path("link-to-fifo.png");
     let _ = std::fs::remove_file(&link);
     std::os::unix::fs::symlink(&target, &link).unwrap();
-    let mut args = vec!["plan", link.as_str()];
-    args.extend(POSE);
-    refused(&args, &link, "a FIFO");
+    plan_refused(link.as_str(), &link, "a FIFO");
     // A character device (reading never ends) and a directory.
-    let mut args = vec!["plan", "/dev/zero"];
-    args.extend(POSE);
-    refused(&args, "/dev/zero", "a device");
+    plan_refused("/dev/zero", "/dev/zero", "a device");
     let dir = std::env::temp_dir().display().to_string();
-    let mut args = vec!["plan", dir.as_str()];
-    args.extend(POSE);
-    refused(&args, &dir, "a directory");
+    plan_refused(dir.as_str(), &dir, "a directory");
 }
 
 #[test]
@@ -80,9 +79,7 @@ fn a_fifo_as_the_image_of_a_ros_yaml_map_is_refused() {
         )
         .as_bytes(),
     );
-    let mut args = vec!["plan", yaml.as_str()];
-    args.extend(POSE);
-    refused(&args, &image, "a FIFO");
+    plan_refused(yaml.as_str(), &image, "a FIFO");
 }
 
 #[test]
