@@ -254,7 +254,7 @@ fn arena() {
         3,
         Documented {
             lattice_paths: 60,
-            plain_only: 6,
+            plain_only: 4,
             no_slack: 0,
             certified: 60,
             collide: [32, 22, 25],

@@ -3,6 +3,7 @@
 mod file;
 mod grid;
 mod image;
+mod islands;
 mod load;
 mod movingai;
 #[cfg(feature = "ros")]
@@ -11,6 +12,7 @@ mod ros;
 pub use file::MAX_FILE_BYTES;
 pub use grid::{MAX_MAP_CELLS, Occupancy, OccupancyGrid, Thresholds};
 pub use image::{MAX_IMAGE_SIDE, decode_image, load_image};
+pub(crate) use islands::Islands;
 pub use load::{DEFAULT_RESOLUTION, load_map};
 pub use movingai::{
     Scenario, load_movingai_map, load_scenarios, movingai_cell, parse_movingai_map, parse_scenarios,

@@ -1,7 +1,7 @@
 //! The planner: a map prepared once (obstacles, a cache of search lattices), and the whole
 //! pipeline in one call — start pose, goal pose, options → [`Plan`].
 
-use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
+use std::sync::{Arc, Mutex, MutexGuard, OnceLock, PoisonError};
 
 use nalgebra::Point2;
 
@@ -15,7 +15,7 @@ use crate::curve::{
     sample_with_peaks,
 };
 use crate::error::{End, Error, Result};
-use crate::map::OccupancyGrid;
+use crate::map::{Islands, OccupancyGrid};
 use crate::profile::speed_profile;
 use crate::resample::{Method, regression_search_clear, reproduce};
 use crate::search::{LatticePath, SearchLattice};
@@ -28,6 +28,8 @@ pub struct Planner {
     obstacles: Obstacles,
     /// The lattices used by the latest plans, most recent last (see [`LATTICE_CACHE`]).
     lattices: Mutex<Vec<(LatticeKey, Arc<SearchLattice>)>>,
+    /// The map's islands, found when a plan first compares two routes.
+    islands: OnceLock<Islands>,
 }
 
 /// How many search lattices a [`Planner`] keeps: a lattice depends only on the map, the robot
@@ -48,6 +50,7 @@ impl Clone for Planner {
             grid: self.grid.clone(),
             obstacles: self.obstacles.clone(),
             lattices: Mutex::new(self.cached().clone()),
+            islands: self.islands.clone(),
         }
     }
 }
@@ -69,6 +72,7 @@ impl Planner {
             grid,
             obstacles,
             lattices: Mutex::new(Vec::new()),
+            islands: OnceLock::new(),
         }
     }
 
@@ -112,6 +116,11 @@ impl Planner {
     /// The obstacle structure of the map.
     pub fn obstacles(&self) -> &Obstacles {
         &self.obstacles
+    }
+
+    /// The map's islands (found once, on first use).
+    pub(super) fn islands(&self) -> &Islands {
+        self.islands.get_or_init(|| Islands::new(&self.grid))
     }
 
     /// Checks a query before any work: finite poses, valid options, distinct ends, each end

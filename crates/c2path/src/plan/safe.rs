@@ -609,6 +609,17 @@ fn taut_search(
             i == k
                 || cost <= (1.0 + MAX_DETOUR) * shortest
                 || (cost < shortest / (1.0 - LATTICE_DETOUR) && {
+                    // Routes that pass every island on the same side are one way round:
+                    // pulled taut they are one path, no pull needed to know they are within
+                    // MAX_DETOUR. (The pulls, stopping after their rounds, made 2 of the 60
+                    // arena queries' margin routes look more than 3 % longer: the margin's
+                    // curve is now kept there, 0.8 % shorter on one, the same on the other.)
+                    let same = planner
+                        .islands()
+                        .same_side(&waypoints(&found[i]), &waypoints(&found[k]));
+                    same == Some(true)
+                })
+                || (cost < shortest / (1.0 - LATTICE_DETOUR) && {
                     // The same test as `taut_length(i) ≤ (1 + MAX_DETOUR) · taut_length(k)`,
                     // decided as soon as a rounding round of the pull is within it.
                     let bound =
