@@ -41,8 +41,9 @@ const PASSES: usize = 4;
 const BISECTIONS: usize = 8;
 
 /// A slide moving its vertex less than this times ρ (0.1 mm at ρ = 0.2 m) does not unsettle
-/// the neighbours: on the bundled maze's setting 1, two thirds of the slides were of vertices
-/// whose neighbour had moved less than that, and none of them moved by more than 10⁻⁶ m.
+/// the neighbours. On the bundled maze's setting 1, 696 of 1 057 slides moved their vertex
+/// by at most 10⁻⁶ m and 206 by 10⁻⁶ to 10⁻⁴ m; the slides those moves caused were 9 % of a
+/// safe re-plan's instructions, and the plans move by at most 7 · 10⁻⁵ of their length.
 const SETTLE: f64 = 5e-4;
 
 /// A point of the polyline with the clearance its segments must keep.
