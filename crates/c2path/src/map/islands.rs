@@ -11,6 +11,9 @@ use super::grid::{Occupancy, OccupancyGrid};
 /// The most (island, loop edge) pairs [`Islands::same_side`] tests before it gives up.
 const MAX_TESTS: usize = 1 << 20;
 
+/// A row run of non-free cells: x from, x to (exclusive), its union–find index.
+type Run = (usize, usize, u32);
+
 /// One point inside each island of a map, sorted by x.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Islands {
@@ -29,8 +32,8 @@ impl Islands {
         let mut first: Vec<(u32, u32)> = Vec::new();
         let mut border: Vec<bool> = Vec::new();
         // The previous row's runs and this row's: [x0, x1) and the run index.
-        let (mut above, mut row_runs): (Vec<(usize, usize, u32)>, Vec<(usize, usize, u32)>) =
-            (Vec::new(), Vec::new());
+        let mut above: Vec<Run> = Vec::new();
+        let mut row_runs: Vec<Run> = Vec::new();
         for iy in 0..h {
             let row = &cells[iy * w..(iy + 1) * w];
             row_runs.clear();
