@@ -358,19 +358,23 @@ fn least_time(length: f64, profile: &ProfileOptions) -> f64 {
     }
 }
 
-/// Builds the curve along `path` for the requested headings with `make`, its ends decided
-/// by the options' [`EndTurns`]: turned or not as asked, or, for [`EndTurns::Auto`], built
-/// first along both headings and then again with turns wherever [`faster_to_turn`] says so.
-/// `curve` names the curve inside what `make` returns; `obstacles` keep the turned ends off
-/// the walls ([`end_legs`]).
-pub(super) fn build<T>(
+/// Builds the curve along `path` for the requested headings, its ends decided by the
+/// options' [`EndTurns`]: turned or not as asked, or, for [`EndTurns::Auto`], sketched first
+/// along both headings and then again with turns wherever [`faster_to_turn`] says so.
+/// `sketch` gives the first curve for some ends (`curve` names it inside what `sketch`
+/// returns), `finish` makes the plan's curve of it (the safe method refines it until
+/// certified): only the ends decided are finished. `obstacles` keep the turned ends off the
+/// walls ([`end_legs`]).
+#[allow(clippy::too_many_arguments)]
+pub(super) fn build<S, T>(
     path: &[Point2<f64>],
     start_heading: f64,
     goal_heading: f64,
     options: &PlanOptions,
     obstacles: &Obstacles,
-    curve: impl Fn(&T) -> &Spline,
-    mut make: impl FnMut(&Ends) -> Result<T>,
+    curve: impl Fn(&S) -> &Spline,
+    mut sketch: impl FnMut(&Ends) -> Result<S>,
+    finish: impl FnOnce(S) -> Result<T>,
 ) -> Result<(T, Ends)> {
     let mode = options.end_turns();
     let legs = end_legs(path, obstacles, options);
@@ -381,9 +385,9 @@ pub(super) fn build<T>(
         [mode == EndTurns::Rotate; 2]
     };
     let ends = with_turns(path, start_heading, goal_heading, pinned, legs, profile);
-    let first = make(&ends)?;
+    let first = sketch(&ends)?;
     if mode != EndTurns::Auto {
-        return Ok((first, ends));
+        return Ok((finish(first)?, ends));
     }
     let turn = faster_to_turn(
         curve(&first),
@@ -397,10 +401,10 @@ pub(super) fn build<T>(
     // (A pinned end is turned already: the curve leaves it along its leg, no turn there.)
     let turn = [turn[0] || pinned[0], turn[1] || pinned[1]];
     if turn == pinned {
-        return Ok((first, ends));
+        return Ok((finish(first)?, ends));
     }
     let ends = with_turns(path, start_heading, goal_heading, turn, legs, profile);
-    Ok((make(&ends)?, ends))
+    Ok((finish(sketch(&ends)?)?, ends))
 }
 
 #[cfg(test)]

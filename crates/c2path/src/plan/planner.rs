@@ -266,6 +266,7 @@ impl Planner {
             &self.obstacles,
             |s| s,
             |ends| self.paper_curve(method, &waypoints, ends, options),
+            Ok,
         )?;
         let clearance = self
             .obstacles

@@ -468,15 +468,16 @@ impl Smoothing<'_> {
             self.goal.heading,
             options,
             obstacles,
-            |r: &(Spline, ClearanceReport, SafeReport)| &r.0,
+            |first: &Sketch| &first.spline,
             |ends| {
                 let input = Refinement {
                     start_heading: ends.start_heading,
                     goal_heading: ends.goal_heading,
                     ..base
                 };
-                refine(&polyline, &input)
+                sketch(&polyline, input)
             },
+            refine,
         )?;
         Ok(Smoothed {
             waypoints,
@@ -784,29 +785,53 @@ struct Refinement<'a> {
     along: Option<f64>,
 }
 
-/// Clearance-aware smoothing of `waypoints` (see the module docs): the reproduce curve,
-/// refined around every violation until certified or out of rounds, then the dense fallback.
-/// Returns the curve, its certified clearance report and what was changed (margin and pushes
-/// left for the caller, who did the search).
-fn refine(
-    waypoints: &[Point2<f64>],
-    input: &Refinement<'_>,
-) -> Result<(Spline, ClearanceReport, SafeReport)> {
+/// The first curve of a [`refine`]ment: its anchors and their fit, before any check.
+struct Sketch<'a> {
+    input: Refinement<'a>,
+    /// The polyline the anchors lie on, without coinciding vertices.
+    waypoints: Vec<Point2<f64>>,
+    anchors: Vec<Anchor>,
+    spline: Spline,
+}
+
+/// The reproduce curve of `waypoints` (or the curve through anchors along them, for the
+/// taut front end): where [`refine`] starts.
+fn sketch<'a>(waypoints: &[Point2<f64>], input: Refinement<'a>) -> Result<Sketch<'a>> {
     positive("spacing", input.spacing)?;
     positive("robot radius", input.robot_radius)?;
     // Every curve below is fitted through points of this polyline (the reproduce curve
     // through its vertices): without coinciding vertices, no fit refuses its anchors.
-    let waypoints = &distinct(waypoints);
+    let waypoints = distinct(waypoints);
+    let mut anchors = match input.along {
+        Some(spacing) => polyline_anchors(&waypoints, spacing)?,
+        None => reproduce_anchors(&waypoints, &input)?,
+    };
+    let spline = fit(&mut anchors, input.start_heading, input.goal_heading)?;
+    Ok(Sketch {
+        input,
+        waypoints,
+        anchors,
+        spline,
+    })
+}
+
+/// Clearance-aware smoothing (see the module docs): the `first` curve, refined around every
+/// violation until certified or out of rounds, then the dense fallback. Returns the curve,
+/// its certified clearance report and what was changed (margin and pushes left for the
+/// caller, who did the search).
+fn refine(first: Sketch<'_>) -> Result<(Spline, ClearanceReport, SafeReport)> {
+    let Sketch {
+        input,
+        waypoints,
+        mut anchors,
+        mut spline,
+    } = first;
+    let waypoints = &waypoints;
     let (hs, hg, r) = (input.start_heading, input.goal_heading, input.robot_radius);
     let check = |s: &Spline| input.obstacles.check_spline(s, r, input.clearance);
     let n = waypoints.len() - 1;
-    let mut anchors = match input.along {
-        Some(spacing) => polyline_anchors(waypoints, spacing)?,
-        None => reproduce_anchors(waypoints, input)?,
-    };
     let initial = anchors.len() as isize;
     let mut report = SafeReport::default();
-    let mut spline = fit(&mut anchors, hs, hg)?;
     let mut clearance = check(&spline)?;
     while !clearance.certified && report.rounds < input.max_refinements {
         report.rounds += 1;
