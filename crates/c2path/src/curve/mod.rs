@@ -19,6 +19,6 @@ pub(crate) use quadrature::gauss_length;
 #[cfg(test)]
 pub(crate) use sample::samples_from;
 pub use sample::{MAX_SAMPLE_TURN, MAX_SAMPLES, Sample, sample, sample_at, turning_rate};
-pub(crate) use sample::{check_samples, sample_with_peaks};
+pub(crate) use sample::{check_samples, quick_samples, sample_with_peaks};
 pub use spline::{DUPLICATE_TOLERANCE, MAX_ANCHORS, MAX_COORDINATE, Spline, heading_vector};
 pub(crate) use spline::{distinct, peak_of};

@@ -159,6 +159,69 @@ pub(crate) fn sample_with_peaks(
     Ok(out)
 }
 
+/// The nodes and weights of the 3-point Gauss–Legendre rule on [−1, 1].
+const GAUSS3: [(f64, f64); 3] = [
+    (-0.774_596_669_241_483_4, 5.0 / 9.0),
+    (0.0, 8.0 / 9.0),
+    (0.774_596_669_241_483_4, 5.0 / 9.0),
+];
+
+/// Samples of `spline` from its start while their arc length is at most `upto`, about every
+/// `step` (`lengths[i]` is segment i's length): each segment at equal parameter steps of
+/// about `step` of arc length — more where its largest |κ| (exact) would turn the tangent by
+/// more than [`MAX_SAMPLE_TURN`] within one (at most 64 a segment) — and at that maximum,
+/// the arc lengths summed over the steps by the 3-point Gauss rule (exact for a straight
+/// segment; on the test's random curves, near-cusps included, each point lies within
+/// 3 · 10⁻⁷ of the curve's length of the curve's point at its arc length).
+///
+/// For decisions that compare the times of speed profiles over a stretch (the end turns):
+/// [`sample`] places the plan's samples at exact equal steps, solving for each parameter,
+/// which costs several times more.
+pub(crate) fn quick_samples(spline: &Spline, lengths: &[f64], upto: f64, step: f64) -> Vec<Sample> {
+    let mut out = Vec::new();
+    let mut headings = Headings::default();
+    let mut s = 0.0;
+    for (seg, (b, &len)) in spline.segments().iter().zip(lengths).enumerate() {
+        let peak = b.max_abs_curvature();
+        let regular = (len / step).ceil();
+        let turns = (len * peak.value / MAX_SAMPLE_TURN).min(MAX_EXTRA_PER_SEGMENT as f64);
+        // (NaN and infinite counts: one step, and the peak.)
+        let n = regular.max(turns).clamp(1.0, MAX_SAMPLES as f64) as usize;
+        if seg == 0 {
+            out.push(point(spline, 0.0, 0, 0.0, &mut headings));
+        }
+        let mut from = 0.0;
+        let mut stops = (1..=n).map(|j| j as f64 / n as f64).peekable();
+        let mut peak_u = (peak.u > 0.0 && peak.u < 1.0).then_some(peak.u);
+        while let Some(&grid_u) = stops.peek() {
+            let u = match peak_u {
+                Some(pu) if pu < grid_u => {
+                    peak_u = None;
+                    pu
+                }
+                _ => {
+                    stops.next();
+                    grid_u
+                }
+            };
+            if u <= from {
+                continue;
+            }
+            let (m, h) = (0.5 * (from + u), 0.5 * (u - from));
+            s += h * GAUSS3
+                .iter()
+                .map(|&(x, w)| w * b.deriv(m + h * x).norm())
+                .sum::<f64>();
+            if s > upto {
+                return out;
+            }
+            out.push(point(spline, s, seg, u, &mut headings));
+            from = u;
+        }
+    }
+    out
+}
+
 /// The sample of `spline` at parameter `u` of segment `seg`, labelled with arc length `s`;
 /// its heading from `headings` (the previous sample's, for a sequence).
 fn point(spline: &Spline, s: f64, seg: usize, u: f64, headings: &mut Headings) -> Sample {
@@ -364,6 +427,110 @@ mod tests {
         assert_eq!(h.next(Vector2::new(1.0, 1.0)), std::f64::consts::FRAC_PI_4);
         assert_eq!(h.next(Vector2::zeros()), 0.0);
         assert_eq!(h.next(Vector2::new(-1.0, 0.0)), std::f64::consts::PI);
+    }
+
+    /// `quick_samples` (oracle: the arc-length table at 10⁻¹²): on random splines through
+    /// random points, with random end headings, the curve's point at each sample's arc length
+    /// is the sample's within 10⁻⁶ of the length (and its heading, where |κ| < 100), the
+    /// gaps are within the bound of equal parameter steps, the whole curve is covered, each
+    /// segment's exact peak of |κ| is a sample, and nothing past `upto` is.
+    #[test]
+    fn quick_samples_are_points_of_the_curve_at_their_arc_length() {
+        use nalgebra::Point2;
+        let mut rng = fastrand::Rng::with_seed(23);
+        for case in 0..200 {
+            let n = 3 + rng.usize(0..5);
+            let pts: Vec<Point2<f64>> = (0..n)
+                .map(|_| Point2::new(rng.f64() * 4.0, rng.f64() * 4.0))
+                .collect();
+            let (hs, hg) = ((rng.f64() - 0.5) * 6.0, (rng.f64() - 0.5) * 6.0);
+            let Ok(spline) = Spline::fit(&crate::curve::distinct(&pts), hs, hg) else {
+                continue;
+            };
+            let table = ArcLengthTable::new(&spline, 1e-12).unwrap();
+            let lengths: Vec<f64> = (0..spline.len())
+                .map(|i| table.segment_start(i + 1).unwrap() - table.segment_start(i).unwrap())
+                .collect();
+            let total = table.total_length();
+            let upto = if case % 2 == 0 {
+                f64::INFINITY
+            } else {
+                total * rng.f64()
+            };
+            let step = 0.01 + 0.05 * rng.f64();
+            let got = quick_samples(&spline, &lengths, upto, step);
+            assert_eq!((got[0].s, got[0].x, got[0].y), (0.0, pts[0].x, pts[0].y));
+            // Equal parameter steps of at most `step` of the segment's length: a gap is at
+            // most `step` times the segment's largest speed over its mean, and that is at
+            // most 3 × its longest control-polygon edge over its length.
+            for w in got.windows(2) {
+                assert!(w[1].s > w[0].s && w[1].s <= upto, "case {case}");
+                // (A sample at a joint belongs to either segment.)
+                let ratio = [w[0].s, w[1].s]
+                    .map(|x| {
+                        let (seg, _) = table.locate(x);
+                        let b = &spline.segments()[seg];
+                        let edge = (0..3)
+                            .map(|i| (b.points[i + 1] - b.points[i]).norm())
+                            .fold(0.0, f64::max);
+                        3.0 * edge / lengths[seg]
+                    })
+                    .into_iter()
+                    .fold(0.0, f64::max);
+                let gap = w[1].s - w[0].s;
+                assert!(
+                    gap <= step * ratio * (1.0 + 1e-9) + 1e-9,
+                    "case {case}: a gap of {gap}"
+                );
+            }
+            if upto.is_infinite() {
+                assert!(
+                    got.len() as f64 >= total / step,
+                    "case {case}: too few samples"
+                );
+            }
+            for p in &got[1..] {
+                // The curve's point at the sample's arc length is the sample's point, to
+                // the arc lengths' accuracy.
+                let (seg, u) = table.locate(p.s);
+                let b = &spline.segments()[seg];
+                let q = b.eval(u);
+                let off = (q - Point2::new(p.x, p.y)).norm();
+                assert!(
+                    off < 1e-6 * total,
+                    "case {case}: {off} off the curve at s = {}",
+                    p.s
+                );
+                let d1 = b.deriv(u);
+                let turn = (d1.y.atan2(d1.x) - p.heading).rem_euclid(std::f64::consts::TAU);
+                // (The heading turns by about κ times the distance along.)
+                if p.curvature.abs() < 100.0 {
+                    let bound = 1e-9 + 4.0 * (p.curvature.abs() + 1.0) * off;
+                    let off = turn.min(std::f64::consts::TAU - turn);
+                    assert!(off <= bound, "case {case}: heading {off} off");
+                }
+            }
+            if upto.is_infinite() {
+                let last = got[got.len() - 1];
+                assert!(
+                    (last.s - total).abs() < 1e-6 * total,
+                    "case {case}: ends at {} of {total}",
+                    last.s
+                );
+                // Every segment's peak of |κ| inside it is among the samples.
+                for b in spline.segments() {
+                    let peak = b.max_abs_curvature();
+                    if peak.u > 0.0 && peak.u < 1.0 && peak.value.is_finite() {
+                        let q = b.eval(peak.u);
+                        assert!(
+                            got.iter()
+                                .any(|p| (Point2::new(p.x, p.y) - q).norm() < 1e-12),
+                            "case {case}: no sample at the peak"
+                        );
+                    }
+                }
+            }
+        }
     }
 
     #[test]

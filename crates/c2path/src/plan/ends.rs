@@ -14,7 +14,7 @@ use super::options::PlanOptions;
 use super::taut;
 use crate::clearance::Obstacles;
 use crate::curve::{
-    ArcLengthTable, CubicBezier, Sample, Spline, distinct, heading_vector, sample, turning_rate,
+    CubicBezier, Spline, distinct, gauss_length, heading_vector, quick_samples, turning_rate,
 };
 use crate::error::{End, Result};
 use crate::profile::{ProfileOptions, speed_profile};
@@ -254,7 +254,6 @@ pub(super) fn faster_to_turn(
     spacing: f64,
     legs: [f64; 2],
     max_curvature: f64,
-    accuracy: f64,
     profile: &ProfileOptions,
 ) -> Result<[bool; 2]> {
     let flying = profile
@@ -295,16 +294,6 @@ pub(super) fn faster_to_turn(
             }
         };
         let part = Spline::from_segments(part)?;
-        let table = ArcLengthTable::new(&part, accuracy)?;
-        let stretch = table.total_length().min(span);
-        let mut ends: Vec<Sample> = sample(&part, &table, (stretch / 64.0).min(0.01))?
-            .into_iter()
-            .take_while(|p| p.s <= stretch)
-            .collect();
-        if ends.len() < 2 {
-            continue;
-        }
-        ends.dedup_by(|b, a| b.s <= a.s);
         let heading = part.segments()[0].heading(0.0);
         // The path's direction at this end, seen from the end (backwards at the goal).
         let leg = if k == 0 {
@@ -316,6 +305,13 @@ pub(super) fn faster_to_turn(
         if angle.abs() <= SAME_HEADING {
             continue;
         }
+        let lengths = lengths_of(&part);
+        let stretch = lengths.iter().sum::<f64>().min(span);
+        let mut ends = quick_samples(&part, &lengths, stretch, (stretch / 64.0).min(0.01));
+        if ends.len() < 2 {
+            continue;
+        }
+        ends.dedup_by(|b, a| b.s <= a.s);
         if ends
             .iter()
             .any(|p| p.curvature.abs() > max_curvature || p.curvature.is_nan())
@@ -338,12 +334,23 @@ pub(super) fn faster_to_turn(
         }
         let far = leg_heading(&anchors[anchors.len() - 2..], true, f64::INFINITY);
         let turned = Spline::fit(&distinct(&anchors), leg, far)?;
-        let table = ArcLengthTable::new(&turned, accuracy)?;
-        let step = (table.total_length() / 64.0).min(0.01);
-        let driven = speed_profile(&sample(&turned, &table, step)?, &flying)?.travel_time;
+        let lengths = lengths_of(&turned);
+        let total = lengths.iter().sum::<f64>();
+        let samples = quick_samples(&turned, &lengths, f64::INFINITY, (total / 64.0).min(0.01));
+        let driven = speed_profile(&samples, &flying)?.travel_time;
         turn[k] = profile.turn_duration(angle) + driven < as_asked;
     }
     Ok(turn)
+}
+
+/// The length of each segment of `spline` (the 8-point Gauss rule on the whole segment:
+/// for the times [`faster_to_turn`] compares, not to the plan's accuracy).
+fn lengths_of(spline: &Spline) -> Vec<f64> {
+    spline
+        .segments()
+        .iter()
+        .map(|b| gauss_length(b, 0.0, 1.0))
+        .collect()
 }
 
 /// The least time (s) to drive `length` (m) from rest with the profile's acceleration and
@@ -395,7 +402,6 @@ pub(super) fn build<S, T>(
         options.spacing(),
         legs,
         options.end_curvature(),
-        options.accuracy(),
         profile,
     )?;
     // (A pinned end is turned already: the curve leaves it along its leg, no turn there.)
