@@ -46,6 +46,13 @@ const BISECTIONS: usize = 8;
 /// safe re-plan's instructions, and the plans move by at most 7 · 10⁻⁵ of their length.
 const SETTLE: f64 = 5e-4;
 
+/// The slack a slide measures is capped at this times ρ: only its sign decides, its size
+/// only guides the root search, and what lies farther from the triangle than the cap need not
+/// be gathered (it was 1: on the TurtleBot3 map's ragged walls the gathers then held many
+/// more rectangles; at 1/4 the bundled maze's and the TurtleBot3 queries' plans are the
+/// same, with 5–9 % fewer instructions).
+const SLACK_CAP: f64 = 0.25;
+
 /// A point of the polyline with the clearance its segments must keep.
 type Point = (Point2<f64>, f64);
 
@@ -330,9 +337,9 @@ fn slide(path: &mut Vec<Point>, flags: &mut Vec<Flag>, clear: &Clear) -> bool {
             Flag::Dirty => {}
         }
         let (a, v, b) = (path[i - 1], path[i], path[i + 1]);
-        // Every segment tested below lies in the triangle a v b, and no test asks beyond 2ρ
-        // (a need of at most ρ, plus a slack cap of ρ).
-        nearby.gather([a.0, v.0, b.0], 2.0 * clear.rho, v.0);
+        // Every segment tested below lies in the triangle a v b, and no test asks beyond
+        // (1 + SLACK_CAP) ρ (a need of at most ρ, plus the slack cap).
+        nearby.gather([a.0, v.0, b.0], (1.0 + SLACK_CAP) * clear.rho, v.0);
         let clear = &Clear {
             near: Some(&nearby),
             ..*clear
@@ -356,7 +363,7 @@ fn slide(path: &mut Vec<Point>, flags: &mut Vec<Flag>, clear: &Clear) -> bool {
             [Some(nearest), Some(middle)]
         };
         let length = |p: Point2<f64>| (p - a.0).norm() + (b.0 - p).norm();
-        let cap = clear.rho;
+        let cap = SLACK_CAP * clear.rho;
         // The slack of the two segments with the vertex at `p`: ≥ 0 where it may go.
         let mut closer_b = false;
         let mut slack = |p: Point2<f64>| clear.slack_pair(a, (p, v.1), b, cap, &mut closer_b);
