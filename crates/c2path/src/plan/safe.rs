@@ -724,19 +724,54 @@ fn blocked_sides(grid: &crate::map::OccupancyGrid, p: Point2<f64>, r: f64) -> u8
     if xs.end - xs.start > 64.0 || ys.end - ys.start > 64.0 {
         return 0b1111;
     }
+    let (xs, ys) = (
+        xs.start as i64..xs.end as i64,
+        ys.start as i64..ys.end as i64,
+    );
+    // The columns left of p (a cell's right edge at or before p.x) come first in the window,
+    // those right of it (its left edge at or after) last; the rows below and above likewise.
+    let first = |range: &std::ops::Range<i64>, o: f64, test: &dyn Fn(f64) -> bool| {
+        range
+            .clone()
+            .find(|&i| test(o + i as f64 * res))
+            .unwrap_or(range.end)
+    };
+    let left_end = first(&xs, o.x, &|x0| x0 + res > p.x);
+    let right_start = first(&xs, o.x, &|x0| x0 >= p.x);
+    let below_end = first(&ys, o.y, &|y0| y0 + res > p.y);
+    let above_start = first(&ys, o.y, &|y0| y0 >= p.y);
+    let (w, h) = (grid.width() as i64, grid.height() as i64);
+    let cells = grid.cells();
+    // Any blocked cell (or one outside the map) in row iy, columns [a, b).
+    let blocked = |iy: i64, a: i64, b: i64| {
+        if a >= b {
+            return false;
+        }
+        if iy < 0 || iy >= h || a < 0 || b > w {
+            return true;
+        }
+        let row = (iy * w) as usize;
+        cells[row + a as usize..row + b as usize]
+            .iter()
+            .any(|&c| c != crate::map::Occupancy::Free)
+    };
     let mut sides = 0;
-    for iy in ys.start as i64..ys.end as i64 {
-        for ix in xs.start as i64..xs.end as i64 {
-            let blocked = usize::try_from(ix)
-                .ok()
-                .zip(usize::try_from(iy).ok())
-                .is_none_or(|(ix, iy)| !grid.is_free(ix, iy));
-            let (x0, y0) = (o.x + ix as f64 * res, o.y + iy as f64 * res);
-            let (left, right) = (x0 + res <= p.x, x0 >= p.x);
-            let (below, above) = (y0 + res <= p.y, y0 >= p.y);
-            if blocked && (left || right) && (below || above) {
-                sides |= 1 << (usize::from(right) * 2 + usize::from(above));
-            }
+    for iy in ys.clone() {
+        let above = if iy < below_end {
+            0
+        } else if iy >= above_start {
+            1
+        } else {
+            continue;
+        };
+        if blocked(iy, xs.start, left_end) {
+            sides |= 1 << above;
+        }
+        if blocked(iy, right_start, xs.end) {
+            sides |= 1 << (2 + above);
+        }
+        if sides == 0b1111 {
+            break;
         }
     }
     sides
@@ -996,6 +1031,62 @@ fn spline_knots(spline: &Spline, accuracy: f64) -> Result<Vec<f64>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `blocked_sides` (rows and column ranges) equals the cell-by-cell scan it replaced
+    /// (the oracle below) on random maps, points (inside, near and outside the map, on cell
+    /// edges) and radii.
+    #[test]
+    fn blocked_sides_equal_the_cell_by_cell_scan() {
+        fn oracle(grid: &crate::map::OccupancyGrid, p: Point2<f64>, r: f64) -> u8 {
+            let res = grid.resolution();
+            let o = grid.origin();
+            let span = |c: f64, o: f64| ((c - r - o) / res).floor()..((c + r - o) / res).ceil();
+            let (xs, ys) = (span(p.x, o.x), span(p.y, o.y));
+            if xs.end - xs.start > 64.0 || ys.end - ys.start > 64.0 {
+                return 0b1111;
+            }
+            let mut sides = 0;
+            for iy in ys.start as i64..ys.end as i64 {
+                for ix in xs.start as i64..xs.end as i64 {
+                    let blocked = usize::try_from(ix)
+                        .ok()
+                        .zip(usize::try_from(iy).ok())
+                        .is_none_or(|(ix, iy)| !grid.is_free(ix, iy));
+                    let (x0, y0) = (o.x + ix as f64 * res, o.y + iy as f64 * res);
+                    let (left, right) = (x0 + res <= p.x, x0 >= p.x);
+                    let (below, above) = (y0 + res <= p.y, y0 >= p.y);
+                    if blocked && (left || right) && (below || above) {
+                        sides |= 1 << (usize::from(right) * 2 + usize::from(above));
+                    }
+                }
+            }
+            sides
+        }
+        let mut rng = fastrand::Rng::with_seed(31);
+        for _ in 0..300 {
+            let (w, h) = (1 + rng.usize(0..30), 1 + rng.usize(0..30));
+            let res = [0.05, 0.1, 0.25][rng.usize(0..3)];
+            let density = rng.f64() * 0.5;
+            let blocked: Vec<bool> = (0..w * h).map(|_| rng.f64() < density).collect();
+            let origin = Point2::new(rng.f64() - 0.5, rng.f64() - 0.5);
+            let grid = crate::map::OccupancyGrid::from_blocked(w, h, res, origin, blocked).unwrap();
+            for _ in 0..100 {
+                let on_edge = |v: f64, o: f64| ((v - o) / res).round() * res + o;
+                let mut p = Point2::new(
+                    origin.x + (rng.f64() * 1.4 - 0.2) * w as f64 * res,
+                    origin.y + (rng.f64() * 1.4 - 0.2) * h as f64 * res,
+                );
+                if rng.bool() {
+                    p.x = on_edge(p.x, origin.x);
+                }
+                if rng.bool() {
+                    p.y = on_edge(p.y, origin.y);
+                }
+                let r = res * (0.3 + rng.f64() * 8.0);
+                assert_eq!(blocked_sides(&grid, p, r), oracle(&grid, p, r), "{p} {r}");
+            }
+        }
+    }
 
     /// Fuzz (plan) regression: the last anchor of a taut curve is the polyline's last vertex
     /// exactly, even where `a + (b − a)` rounds (a goal at x = 1.5e-57 after a vertex at 0.77
