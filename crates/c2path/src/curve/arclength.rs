@@ -12,7 +12,7 @@
 use nalgebra::Vector2;
 
 use super::bezier::CubicBezier;
-use super::quadrature::{gauss_length, short_length};
+use super::quadrature::{gauss_length, short_length_at};
 use super::spline::Spline;
 use crate::error::{Error, Result, finite};
 
@@ -269,6 +269,9 @@ impl ArcLengthTable {
     }
 }
 
+/// B′ and B″ at a point of a segment.
+pub(crate) type Derivatives = (Vector2<f64>, Vector2<f64>);
+
 /// Locates arc lengths in increasing order along an [`ArcLengthTable`]; from
 /// [`ArcLengthTable::walker`].
 #[derive(Debug, Clone)]
@@ -340,6 +343,13 @@ impl ArcLengthWalker<'_> {
     /// within half the residual tolerance, so the measured arc lengths stay as exact as
     /// `locate`'s.
     pub fn locate(&mut self, s: f64) -> (usize, f64) {
+        let (seg, u, _) = self.locate_with_derivatives(s);
+        (seg, u)
+    }
+
+    /// [`ArcLengthWalker::locate`], with B′ and B″ at the point where the walk has them (from
+    /// the Taylor expansion of the point it measured, exact for the cubic up to rounding).
+    pub(crate) fn locate_with_derivatives(&mut self, s: f64) -> (usize, f64, Option<Derivatives>) {
         let t = self.table;
         let s = t.clamp(s);
         let last = t.s.len() - 2;
@@ -365,32 +375,33 @@ impl ArcLengthWalker<'_> {
             self.seg += 1;
         }
         let Some((seg, k)) = t.step_over_joint(self.seg, self.k) else {
-            return (self.seg, 1.0);
+            return (self.seg, 1.0, None);
         };
         let mark = match self.mark {
             Some(m) if m.k == k => m,
             _ => Mark::entry(t, seg, k),
         };
-        let (u, mark) = t.walk(seg, s, mark);
+        let (u, mark, derivatives) = t.walk(seg, s, mark);
         self.mark = Some(mark);
-        (seg, u)
+        (seg, u, derivatives)
     }
 }
 
 impl ArcLengthTable {
     /// Solves `s(u) = s` in interval `mark.k` of segment `seg` (eq. 16) by safeguarded Newton
     /// steps, measuring arc length from `mark` (a point of the interval with a known arc
-    /// length) by [`short_length`]; returns the solution and the latest measured point.
+    /// length) by [`short_length_at`]; returns the solution, the latest measured point and, where
+    /// it has them, B′ and B″ at the solution.
     /// The first guess is the Taylor step from `mark`, or the interval's linear
     /// interpolation where that falls outside the interval.
-    fn walk(&self, seg: usize, s: f64, mut mark: Mark) -> (f64, Mark) {
+    fn walk(&self, seg: usize, s: f64, mut mark: Mark) -> (f64, Mark, Option<Derivatives>) {
         let k = mark.k;
         let (u0, u1, s0, s1) = (self.u[k], self.u[k + 1], self.s[k], self.s[k + 1]);
         if s1 <= s0 || s <= s0 {
-            return (u0, mark);
+            return (u0, mark, None);
         }
         if s >= s1 {
-            return (u1, mark);
+            return (u1, mark, None);
         }
         let b = &self.segments[seg];
         let tol = self.accuracy * 0.1;
@@ -407,7 +418,10 @@ impl ArcLengthTable {
             u = u0 + (s - s0) / (s1 - s0) * (u1 - u0);
         }
         for _ in 0..20 {
-            let (mut l, bound) = short_length(b, c, mark.u, u);
+            // B′ and B″ at the midpoint from the mark's (B′ quadratic, B″ linear, c = ½B‴).
+            let h = 0.5 * (u - mark.u);
+            let (d1m, d2m) = (mark.d1 + (mark.d2 + c * h) * h, mark.d2 + c * (2.0 * h));
+            let (mut l, bound) = short_length_at(b, c, mark.u, u, d1m, d2m);
             let mut err = mark.err;
             match bound {
                 Some(rel) if err + rel * l.abs() <= budget => err += rel * l.abs(),
@@ -427,7 +441,7 @@ impl ArcLengthTable {
             };
             let f = mark.s - s;
             if f.abs() <= tol {
-                return (u, mark);
+                return (u, mark, Some((mark.d1, mark.d2)));
             }
             if f > 0.0 {
                 hi = u;
@@ -439,7 +453,9 @@ impl ArcLengthTable {
             if speed > 0.0 && newton > lo && newton < hi {
                 // Taylor: the step leaves a residual of ½ s″(ξ) du², at most ½ |B″| du².
                 if 0.5 * bend * du * du <= tol {
-                    return (newton, mark);
+                    let h = -du;
+                    let at = (mark.d1 + (mark.d2 + c * h) * h, mark.d2 + c * (2.0 * h));
+                    return (newton, mark, Some(at));
                 }
                 u = newton;
             } else {
@@ -449,7 +465,7 @@ impl ArcLengthTable {
                 break;
             }
         }
-        (u, mark)
+        (u, mark, None)
     }
 }
 

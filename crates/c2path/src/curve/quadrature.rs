@@ -37,7 +37,7 @@ pub(crate) fn gauss_length(seg: &CubicBezier, a: f64, b: f64) -> f64 {
     sum * half
 }
 
-/// A shorter Gauss–Legendre rule for [`short_length`]: its nodes on [−1, 1] (positive half;
+/// A shorter Gauss–Legendre rule for [`short_length_at`]: its nodes on [−1, 1] (positive half;
 /// a 0 node has half its weight here, as it is counted twice), the Bernstein ellipse E_ρ
 /// (foci at the interval's ends) inside which |B′| must be analytic, and the rule's error
 /// bound relative to the arc length there.
@@ -48,7 +48,7 @@ struct ShortRule {
     reach: f64,
     /// The n-point rule's error on [−1, 1] for f analytic in E_ρ with |f| ≤ M is at most
     /// 64 M / (15 (1 − ρ⁻²) ρ²ⁿ) (Trefethen, "Is Gauss quadrature better than
-    /// Clenshaw–Curtis?", SIAM Rev. 50 (2008), Thm 4.5). The disk check of [`short_length`]
+    /// Clenshaw–Curtis?", SIAM Rev. 50 (2008), Thm 4.5). The disk check of [`short_length_at`]
     /// gives M ≤ √1.5 |B′(m)| while the interval's arc length is at least 2h √0.5 |B′(m)|,
     /// so the error is at most that bound · √1.5 / (2 √0.5) of the arc length (rounded up).
     rel_error: f64,
@@ -78,8 +78,22 @@ const GAUSS5: ShortRule = ShortRule {
     rel_error: 3.7e-13,
 };
 
+/// [`short_length_at`] with B′ and B″ at the midpoint evaluated (the tests' form).
+#[cfg(test)]
+pub(crate) fn short_length(
+    seg: &CubicBezier,
+    c: Vector2<f64>,
+    a: f64,
+    b: f64,
+) -> (f64, Option<f64>) {
+    let m = 0.5 * (a + b);
+    short_length_at(seg, c, a, b, seg.deriv(m), seg.deriv2(m))
+}
+
 /// `∫_a^b |B′(u)| du` (eq. 15) over a short interval, and a bound on its error relative to
-/// its absolute value (`None`: no bound, the 8-point [`gauss_length`] was used).
+/// its absolute value (`None`: no bound, the 8-point [`gauss_length`] was used). `d1`, `d2`
+/// are B′ and B″ at the midpoint m (the walker has them from the Taylor expansion of the
+/// point it measures from, exact for the cubic up to rounding).
 ///
 /// With t = u − m about the midpoint, |B′|² = q(t) is a quartic. Where the disk
 /// |t| ≤ reach · h provably holds no zero of q (Σ_{j≥1} |q_j| r^j ≤ q₀/2, so |q − q₀| ≤ q₀/2
@@ -87,16 +101,17 @@ const GAUSS5: ShortRule = ShortRule {
 /// √(1.5 q₀): the 4-point rule (ρ = 50) or else the 5-point rule (ρ = 20) then has the
 /// bound [`ShortRule::rel_error`]. Else (a sharp bend within a few interval lengths) the
 /// 8-point rule. `a > b` gives the negated length. `c` is ½B‴ of the segment.
-pub(crate) fn short_length(
+pub(crate) fn short_length_at(
     seg: &CubicBezier,
     c: Vector2<f64>,
     a: f64,
     b: f64,
+    d1: Vector2<f64>,
+    d2: Vector2<f64>,
 ) -> (f64, Option<f64>) {
     let (m, h) = (0.5 * (a + b), 0.5 * (b - a));
     // B′(m + t) = d1 + d2 t + c t² exactly (B′ is quadratic), so
     // q(t) = |d1|² + 2 d1·d2 t + (|d2|² + 2 d1·c) t² + 2 d2·c t³ + |c|² t⁴.
-    let (d1, d2) = (seg.deriv(m), seg.deriv2(m));
     let q0 = d1.norm_squared();
     let q = [
         2.0 * d1.dot(&d2).abs(),

@@ -2,7 +2,7 @@
 
 use nalgebra::Vector2;
 
-use super::arclength::ArcLengthTable;
+use super::arclength::{ArcLengthTable, Derivatives};
 use super::bezier::curvature_of;
 use super::curvature::CurvatureMax;
 use super::spline::Spline;
@@ -124,12 +124,12 @@ pub(crate) fn sample_with_peaks(
     // Every point in increasing arc length through one walker: the regular ones, and the
     // extra ones without a known parameter between them.
     let mut at = |s: f64, seg: usize, u: f64| {
-        let (seg, u) = if u.is_nan() {
-            walker.locate(s)
+        let (seg, u, derivatives) = if u.is_nan() {
+            walker.locate_with_derivatives(s)
         } else {
-            (seg, u)
+            (seg, u, None)
         };
-        point(spline, s, seg, u, &mut headings)
+        point_with(spline, s, seg, u, derivatives, &mut headings)
     };
     for i in 0..=n {
         let s = i as f64 * step;
@@ -225,9 +225,21 @@ pub(crate) fn quick_samples(spline: &Spline, lengths: &[f64], upto: f64, step: f
 /// The sample of `spline` at parameter `u` of segment `seg`, labelled with arc length `s`;
 /// its heading from `headings` (the previous sample's, for a sequence).
 fn point(spline: &Spline, s: f64, seg: usize, u: f64, headings: &mut Headings) -> Sample {
+    point_with(spline, s, seg, u, None, headings)
+}
+
+/// [`point`], with B′ and B″ at `u` where they are known.
+fn point_with(
+    spline: &Spline,
+    s: f64,
+    seg: usize,
+    u: f64,
+    derivatives: Option<Derivatives>,
+    headings: &mut Headings,
+) -> Sample {
     let b = &spline.segments()[seg];
     let p = b.eval(u);
-    let (d1, d2) = (b.deriv(u), b.deriv2(u));
+    let (d1, d2) = derivatives.unwrap_or_else(|| (b.deriv(u), b.deriv2(u)));
     Sample {
         s,
         x: p.x,
