@@ -12,7 +12,7 @@ use super::distance::{
     v,
 };
 use crate::error::{Result, finite, positive};
-use crate::map::{Occupancy, OccupancyGrid};
+use crate::map::OccupancyGrid;
 
 /// The obstacles of an occupancy grid, prepared for distance queries: blocked pixels merged
 /// into disjoint axis-aligned rectangles in a parry [`Bvh`]. Build once per map, query often.
@@ -441,27 +441,16 @@ impl Obstacles {
 /// Row runs of blocked cells, merged upward with identical runs of the next row.
 pub(super) fn merge_blocked(grid: &OccupancyGrid) -> Vec<[u32; 4]> {
     // Cell indices fit in u32: a map has at most MAX_MAP_CELLS = 2²⁴ cells.
-    let (w, h) = (grid.width(), grid.height());
-    let cells = grid.cells();
+    let h = grid.height();
     let mut out = Vec::new();
     // Runs open from the previous row, sorted by x: [x0, x1, y0].
     let mut open: Vec<[u32; 3]> = Vec::new();
     let mut next: Vec<[u32; 3]> = Vec::new();
     for iy in 0..h {
-        let row = &cells[iy * w..(iy + 1) * w];
-        let iy = iy as u32;
         let mut j = 0;
-        let mut ix = 0;
-        while ix < w {
-            if row[ix] == Occupancy::Free {
-                ix += 1;
-                continue;
-            }
-            let x0 = ix as u32;
-            while ix < w && row[ix] != Occupancy::Free {
-                ix += 1;
-            }
-            let x1 = ix as u32;
+        for (x0, x1) in grid.blocked_runs(iy) {
+            let iy = iy as u32;
+            let (x0, x1) = (x0 as u32, x1 as u32);
             while j < open.len() && open[j][0] < x0 {
                 let [a, b, y0] = open[j];
                 out.push([a, y0, b, iy]);
@@ -474,6 +463,7 @@ pub(super) fn merge_blocked(grid: &OccupancyGrid) -> Vec<[u32; 4]> {
                 next.push([x0, x1, iy]);
             }
         }
+        let iy = iy as u32;
         for &[a, b, y0] in &open[j..] {
             out.push([a, y0, b, iy]);
         }
@@ -545,6 +535,7 @@ mod tests {
     use crate::clearance::oracles::{
         arb_grid, brute_distance, brute_segment_distance, map_point, noisy_grid, pixel_rect,
     };
+    use crate::map::Occupancy;
     use proptest::prelude::*;
 
     // ----- Rectangle merging -----

@@ -305,6 +305,22 @@ impl OccupancyGrid {
         self.get(ix, iy) == Some(Occupancy::Free)
     }
 
+    /// The runs `[x0, x1)` of non-free cells of row `iy` (0 is the bottom row), left to right.
+    pub(crate) fn blocked_runs(&self, iy: usize) -> impl Iterator<Item = (usize, usize)> + '_ {
+        let row = &self.cells[iy * self.width..(iy + 1) * self.width];
+        let mut ix = 0;
+        std::iter::from_fn(move || {
+            while ix < row.len() && row[ix] == Occupancy::Free {
+                ix += 1;
+            }
+            let x0 = ix;
+            while ix < row.len() && row[ix] != Occupancy::Free {
+                ix += 1;
+            }
+            (ix > x0).then_some((x0, ix))
+        })
+    }
+
     /// Sets cell `(ix, iy)`; returns false (and changes nothing) outside the grid.
     pub fn set(&mut self, ix: usize, iy: usize, state: Occupancy) -> bool {
         if ix < self.width && iy < self.height {

@@ -6,7 +6,7 @@
 
 use nalgebra::Point2;
 
-use super::grid::{Occupancy, OccupancyGrid};
+use super::grid::OccupancyGrid;
 
 /// The most (island, loop edge) pairs [`Islands::same_side`] tests before it gives up.
 const MAX_TESTS: usize = 1 << 20;
@@ -26,7 +26,6 @@ impl Islands {
     /// non-free cells (one index per run, at most half the cells).
     pub(crate) fn new(grid: &OccupancyGrid) -> Islands {
         let (w, h) = (grid.width(), grid.height());
-        let cells = grid.cells();
         // Per run: its union–find parent, first cell and whether its set touches the border.
         let mut parent: Vec<u32> = Vec::new();
         let mut first: Vec<(u32, u32)> = Vec::new();
@@ -35,19 +34,9 @@ impl Islands {
         let mut above: Vec<Run> = Vec::new();
         let mut row_runs: Vec<Run> = Vec::new();
         for iy in 0..h {
-            let row = &cells[iy * w..(iy + 1) * w];
             row_runs.clear();
             let mut j = 0;
-            let mut ix = 0;
-            while ix < w {
-                if row[ix] == Occupancy::Free {
-                    ix += 1;
-                    continue;
-                }
-                let x0 = ix;
-                while ix < w && row[ix] != Occupancy::Free {
-                    ix += 1;
-                }
+            for (x0, ix) in grid.blocked_runs(iy) {
                 // (A map has at most 2²⁴ cells: run indices fit in u32.)
                 let id = parent.len() as u32;
                 parent.push(id);
@@ -163,6 +152,7 @@ fn union(parent: &mut [u32], border: &mut [bool], a: u32, b: u32) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::map::Occupancy;
 
     /// A free 20 × 10 map of 1 m cells with the given cells blocked.
     fn map(blocked: &[(usize, usize)]) -> OccupancyGrid {
