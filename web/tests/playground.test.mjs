@@ -495,8 +495,9 @@ describe('playground', () => {
   test('performance: re-plans on the maze (r = 0.2 m) measured for every method (logged; a 50 ms guard); the wasm size', async () => {
     // Targets are measured, not asserted (a timed test fails on a loaded machine and passes
     // a slow build on a fast one): these medians go to the log and docs/performance.md. The
-    // guard only catches a pathological regression: 50 ms, ~10× today's slowest methods (raw
-    // and safe, 4.7 ms at load 1.0; issue 14's 4 ms target is missed, see docs/performance.md).
+    // guard only catches a pathological regression: 50 ms, ~8× today's slowest method (raw,
+    // 6.7 ms, safe 5.5 ms, on a 2.0 GHz EPYC at load 1.8; issue 14's 4 ms target is missed
+    // there, see docs/performance.md).
     const budget = Number(process.env.C2PATH_REPLAN_BUDGET_MS || 50);
     const budgetOf = () => budget;
     const wasm = readFileSync(join(WEB, 'pkg/c2path_wasm_bg.wasm'));
