@@ -10,6 +10,9 @@ mod search;
 mod sight;
 mod tangent;
 
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex, OnceLock, PoisonError};
+
 use nalgebra::{Point2, Vector2};
 
 use crate::clearance::{Obstacles, TOUCH_TOLERANCE};
@@ -17,8 +20,10 @@ use crate::error::{End, Error, Result, finite, positive};
 use crate::map::OccupancyGrid;
 use crate::plan::Planner;
 
+use arcs::CornerArc;
 use index::Buckets;
 use search::{Counters, Graph};
+use sight::DeepCells;
 use tangent::Turn;
 
 /// Default work budget of one geodesic: 10⁹ units (see [`GeodesicOptions::max_work`]), about
@@ -224,7 +229,10 @@ impl Work {
 /// arc and an error of 10⁻⁸ m.
 ///
 /// # Arguments
-/// * `planner` – the map and its obstacle structure ([`Planner::new`]); reuse it across queries.
+/// * `planner` – the map and its obstacle structure ([`Planner::new`]); reuse it across queries:
+///   it keeps the free arcs of the latest four radii and the exact visibility tests between
+///   them, so a later query on the same map tests only its own start's and goal's tangents
+///   exactly again (its answer, work and counters stay those of a fresh planner).
 /// * `start`, `goal` – world positions (m), inside the map, each with the disk clear.
 /// * `robot_radius` – r (m), finite and ≥ [`MIN_GEODESIC_RADIUS`].
 /// * `options` – the work budget.
@@ -319,15 +327,8 @@ pub fn geodesic(
     let tolerance = (0.5 * TOUCH_TOLERANCE + 16.0 * f64::EPSILON * scale) / r;
     let mut stats = GeodesicStats::default();
     let mut counters = Counters::default();
-    let graph = build(
-        grid,
-        obstacles,
-        r,
-        tolerance,
-        [start, goal],
-        &mut work,
-        &mut stats,
-    )?;
+    let map = map_graph(planner, r, &mut work)?;
+    let graph = build(planner, &map, r, tolerance, [start, goal], &mut stats);
     let steps = graph.shortest(&mut work, &mut counters);
     stats.expanded = counters.expanded;
     stats.candidates = counters.candidates;
@@ -347,42 +348,130 @@ fn map_scale(grid: &OccupancyGrid) -> f64 {
         .fold(1.0, |m: f64, v| m.max(v.abs()))
 }
 
+/// The part of the tangent graph that depends only on the map and the radius: the free arcs,
+/// their buckets and the exact visibility tests of the tangents between them. A [`Planner`]
+/// keeps the latest few (see `TANGENT_GRAPH_CACHE`), so a re-plan on the same map does not
+/// find the corners again nor test a tangent between two arcs exactly twice; the start's and
+/// the goal's tangents change with the query and are always tested.
+pub(crate) struct MapGraph {
+    arcs: Vec<CornerArc>,
+    /// Convex corners found.
+    corners: usize,
+    buckets: Buckets,
+    /// The work units finding the arcs cost: each query that reuses them is charged them
+    /// again, so whether a budget suffices does not depend on the planner's history.
+    work: usize,
+    /// Exact visibility tests already made, by tangent (`search::tangent_key`): true if clear.
+    clear: Mutex<HashMap<u64, bool>>,
+    /// The quick rejection's deep cells, once a query has needed them (each query that
+    /// starts using them is charged for making them, as if it made them).
+    deep: OnceLock<DeepCells>,
+}
+
+/// How many [`MapGraph`]s a [`Planner`] keeps (one per radius; the safe method's gap routes
+/// use one or two radii per setting).
+pub(crate) const TANGENT_GRAPH_CACHE: usize = 4;
+
+/// The most exact visibility tests one [`MapGraph`] remembers: 2¹⁸, about 5 MB (each test it
+/// remembers saves one [`Obstacles::segment_clear`], about 1 µs).
+const MAX_REMEMBERED_TESTS: usize = 1 << 18;
+
+impl std::fmt::Debug for MapGraph {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let tests = self.clear.lock().map_or(0, |m| m.len());
+        f.debug_struct("MapGraph")
+            .field("corners", &self.corners)
+            .field("arcs", &self.arcs.len())
+            .field("remembered_tests", &tests)
+            .field("deep_cells", &self.deep.get().is_some())
+            .finish()
+    }
+}
+
+impl MapGraph {
+    /// Finds the free arcs of radius `r` and their buckets, charging `work`.
+    fn new(
+        grid: &OccupancyGrid,
+        obstacles: &Obstacles,
+        r: f64,
+        work: &mut Work,
+    ) -> Result<MapGraph> {
+        let before = work.used;
+        let (arcs, corners) =
+            arcs::corner_arcs(grid, obstacles, r, r - 0.5 * TOUCH_TOLERANCE, work)?;
+        let o = grid.origin();
+        let size = grid.size();
+        let area = [o.x, o.y, o.x + size.x, o.y + size.y];
+        let boxes: Vec<index::Rect> = arcs
+            .iter()
+            .map(|a| [a.centre.x, a.centre.y, a.centre.x, a.centre.y])
+            .collect();
+        // about 8 corners per bucket, and buckets no smaller than a cell
+        let side = (size.x * size.y * 8.0 / boxes.len().max(1) as f64)
+            .sqrt()
+            .max(grid.resolution());
+        let buckets = Buckets::new(&boxes, area, side);
+        Ok(MapGraph {
+            arcs,
+            corners,
+            buckets,
+            work: work.used - before,
+            clear: Mutex::new(HashMap::new()),
+            deep: OnceLock::new(),
+        })
+    }
+
+    /// The remembered exact test of tangent `key`, if any.
+    pub(crate) fn remembered(&self, key: u64) -> Option<bool> {
+        let memo = self.clear.lock().unwrap_or_else(PoisonError::into_inner);
+        memo.get(&key).copied()
+    }
+
+    /// Remembers the exact test of tangent `key` (until [`MAX_REMEMBERED_TESTS`]).
+    pub(crate) fn remember(&self, key: u64, clear: bool) {
+        let mut memo = self.clear.lock().unwrap_or_else(PoisonError::into_inner);
+        if memo.len() < MAX_REMEMBERED_TESTS {
+            memo.insert(key, clear);
+        }
+    }
+}
+
+/// The map graph of radius `r` (the circles') from `planner`'s cache, or found and kept.
+fn map_graph(planner: &Planner, r: f64, work: &mut Work) -> Result<Arc<MapGraph>> {
+    let key = r.to_bits();
+    if let Some(graph) = planner.tangent_graph(key) {
+        work.spend(graph.work)?;
+        planner.keep_tangent_graph(key, &graph);
+        return Ok(graph);
+    }
+    let graph = Arc::new(MapGraph::new(planner.grid(), planner.obstacles(), r, work)?);
+    planner.keep_tangent_graph(key, &graph);
+    Ok(graph)
+}
+
 /// The tangent graph of one query.
 fn build<'a>(
-    grid: &'a OccupancyGrid,
-    obstacles: &'a Obstacles,
+    planner: &'a Planner,
+    map: &'a MapGraph,
     r: f64,
     tolerance: f64,
     [start, goal]: [Point2<f64>; 2],
-    work: &mut Work,
     stats: &mut GeodesicStats,
-) -> Result<Graph<'a>> {
-    let (arcs, corners) = arcs::corner_arcs(grid, obstacles, r, r - 0.5 * TOUCH_TOLERANCE, work)?;
-    stats.corners = corners;
-    stats.nodes = arcs.len();
-    let o = grid.origin();
-    let size = grid.size();
-    let area = [o.x, o.y, o.x + size.x, o.y + size.y];
-    let boxes: Vec<index::Rect> = arcs
-        .iter()
-        .map(|a| [a.centre.x, a.centre.y, a.centre.x, a.centre.y])
-        .collect();
-    // about 8 corners per bucket, and buckets no smaller than a cell
-    let side = (size.x * size.y * 8.0 / boxes.len().max(1) as f64)
-        .sqrt()
-        .max(grid.resolution());
-    let buckets = Buckets::new(&boxes, area, side);
-    Ok(Graph {
-        obstacles,
-        grid,
+) -> Graph<'a> {
+    stats.corners = map.corners;
+    stats.nodes = map.arcs.len();
+    Graph {
+        obstacles: planner.obstacles(),
+        grid: planner.grid(),
         deep: std::cell::OnceCell::new(),
-        arcs,
-        buckets,
+        arcs: &map.arcs,
+        buckets: &map.buckets,
+        map,
         r,
         tolerance,
         start,
         goal,
-    })
+    }
 }
 
 /// The [`Geodesic`] of length `length` (the search's) wrapping the arcs `steps`.

@@ -16,11 +16,11 @@ use std::f64::consts::{FRAC_PI_2, SQRT_2};
 
 use nalgebra::{Point2, Vector2};
 
-use super::Work;
 use super::arcs::CornerArc;
 use super::index::{Buckets, Rect};
 use super::sight::{DeepCells, Recent};
 use super::tangent::{Disc, Tangent, Turn, tangent};
+use super::{MapGraph, Work};
 use crate::clearance::{Obstacles, TOUCH_TOLERANCE};
 use crate::error::{Error, Result};
 use crate::map::OccupancyGrid;
@@ -31,9 +31,11 @@ pub(crate) struct Graph<'a> {
     pub grid: &'a OccupancyGrid,
     /// The quick rejection of segments that meet a cell wholly inside the grown obstacles,
     /// made once the exact tests have cost about as much as making it.
-    pub deep: OnceCell<DeepCells>,
-    pub arcs: Vec<CornerArc>,
-    pub buckets: Buckets,
+    pub deep: OnceCell<&'a DeepCells>,
+    pub arcs: &'a [CornerArc],
+    pub buckets: &'a Buckets,
+    /// Where `arcs` and `buckets` come from, with the exact tests between arcs made so far.
+    pub map: &'a MapGraph,
     /// The circles' radius, and the radius segments are tested for.
     pub r: f64,
     /// Angular slack (rad) of the arcs' ends.
@@ -113,12 +115,15 @@ impl Graph<'_> {
     }
 
     /// True iff the disk swept along `a`–`b` clears the obstacles (touching counts as clear).
+    /// `tangent`, for a tangent between two arcs, is its [`tangent_key`]: its exact test is
+    /// made once per [`MapGraph`] and remembered.
     ///
     /// Costs one unit per grid cell walked, and [`HEAVY`] for an exact test (whose edge may
-    /// be kept).
+    /// be kept), remembered or not.
     fn visible(
         &self,
         [a, b]: [Point2<f64>; 2],
+        tangent: Option<u64>,
         recent: &mut Recent,
         work: &mut Work,
         counters: &mut Counters,
@@ -127,9 +132,11 @@ impl Graph<'_> {
         let cells = self.grid.width() * self.grid.height();
         if self.deep.get().is_none() && counters.exact_tests >= cells / 64 {
             work.spend(cells)?;
-            let _ = self
-                .deep
-                .set(DeepCells::new(self.grid, self.r - TOUCH_TOLERANCE));
+            let _ = self.deep.set(
+                self.map
+                    .deep
+                    .get_or_init(|| DeepCells::new(self.grid, self.r - TOUCH_TOLERANCE)),
+            );
         }
         if let Some(deep) = self.deep.get() {
             let mut walked = 0;
@@ -142,6 +149,14 @@ impl Graph<'_> {
         }
         counters.exact_tests += 1;
         work.spend(HEAVY)?;
+        if let Some(key) = tangent {
+            if let Some(clear) = self.map.remembered(key) {
+                return Ok(clear);
+            }
+            let clear = self.obstacles.segment_clear(a, b, self.r)?;
+            self.map.remember(key, clear);
+            return Ok(clear);
+        }
         self.obstacles.segment_clear(a, b, self.r)
     }
 
@@ -189,7 +204,7 @@ impl Graph<'_> {
         if let Some(t) = self.arc_tangent(source, turn, GOAL, Turn::Left) {
             counters.candidates += 1;
             if g_low + t.length < upper
-                && self.visible([t.from, t.to], &mut recent, work, counters)?
+                && self.visible([t.from, t.to], None, &mut recent, work, counters)?
             {
                 edges.push(Edge {
                     target: GOAL,
@@ -276,7 +291,8 @@ impl Graph<'_> {
                         if g_low + t.length + h >= upper {
                             continue;
                         }
-                        if self.visible([t.from, t.to], &mut recent, work, counters)? {
+                        let key = (source != START).then(|| tangent_key(source, turn, m, to_turn));
+                        if self.visible([t.from, t.to], key, &mut recent, work, counters)? {
                             edges.push(Edge {
                                 target: m,
                                 turn: to_turn,
@@ -306,7 +322,7 @@ impl Graph<'_> {
         counters: &mut Counters,
     ) -> Result<(f64, Vec<Step>)> {
         let mut recent = Recent::default();
-        if self.visible([self.start, self.goal], &mut recent, work, counters)? {
+        if self.visible([self.start, self.goal], None, &mut recent, work, counters)? {
             return Ok(((self.goal - self.start).norm(), Vec::new()));
         }
         let n = self.arcs.len();
@@ -436,6 +452,14 @@ impl Graph<'_> {
         steps.reverse();
         Ok((upper, steps))
     }
+}
+
+/// The key of the tangent from arc `from` turning `turn` to arc `to` turning `to_turn`: it
+/// is one segment of the map, whatever the query. (Arc indices are below 2³¹: an arc takes
+/// over 80 bytes.)
+fn tangent_key(from: u32, turn: Turn, to: u32, to_turn: Turn) -> u64 {
+    let node = |k: u32, t: Turn| 2 * u64::from(k) + t.index() as u64;
+    (node(from, turn) << 32) | node(to, to_turn)
 }
 
 /// The heap key of a cost: non-negative floats order as their bits.

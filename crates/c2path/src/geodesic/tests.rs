@@ -577,3 +577,55 @@ fn polygon_sandwich_converges_on_the_geodesic() {
         assert!(last_gap < 2e-3 * r, "case {case}: {last_gap}");
     }
 }
+
+/// A planner keeps each radius' tangent graph and the exact tests between its arcs: a warm
+/// planner answers every query exactly as a fresh one does, its work and every counter
+/// included, so a budget that stops the fresh one stops it too.
+#[test]
+fn a_warm_planner_answers_as_a_fresh_one() {
+    let mut next = uniform(0x5eed_2026);
+    let blocks: Vec<[usize; 4]> = (0..40)
+        .map(|_| {
+            let (x, y) = ((next() * 44.0) as usize, (next() * 30.0) as usize);
+            [
+                x,
+                y,
+                x + 1 + (next() * 3.0) as usize,
+                y + 1 + (next() * 3.0) as usize,
+            ]
+        })
+        .collect();
+    let warm = map(48, 34, 0.1, &blocks);
+    let (mut answered, mut deep) = (0, 0);
+    for query in 0..30 {
+        // two radii in turn, and a third now and then
+        let r = [0.1, 0.14, 0.1, 0.14, 0.1, 0.07][query % 6];
+        let mut free = || loop {
+            let p = Point2::new(0.2 + next() * 4.4, 0.2 + next() * 3.0);
+            if warm.obstacles().distance(p) >= r {
+                return p;
+            }
+        };
+        let (s, g) = (free(), free());
+        let fresh = map(48, 34, 0.1, &blocks);
+        let options = GeodesicOptions::default();
+        let cold = geodesic(&fresh, s, g, r, &options);
+        let hot = geodesic(&warm, s, g, r, &options);
+        assert_eq!(hot, cold, "query {query}: {s} → {g}, r = {r}");
+        let Ok(cold) = cold else { continue };
+        answered += 1;
+        deep += usize::from(cold.stats.exact_tests >= 48 * 34 / 64);
+        if cold.stats.work > 1 {
+            let short = GeodesicOptions::new().with_max_work(cold.stats.work - 1);
+            assert!(matches!(
+                geodesic(&warm, s, g, r, &short),
+                Err(Error::BudgetExceeded { .. })
+            ));
+        }
+    }
+    // most queries found a path, and some used the deep cells kept by the planner
+    assert!(
+        answered >= 25 && deep >= 5,
+        "{answered} answered, {deep} with deep cells"
+    );
+}

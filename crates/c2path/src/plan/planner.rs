@@ -15,6 +15,7 @@ use crate::curve::{
     sample_with_peaks,
 };
 use crate::error::{End, Error, Result};
+use crate::geodesic::{MapGraph, TANGENT_GRAPH_CACHE};
 use crate::map::{Islands, OccupancyGrid};
 use crate::profile::speed_profile;
 use crate::resample::{Method, regression_search_clear, reproduce};
@@ -30,6 +31,8 @@ pub struct Planner {
     lattices: Mutex<Vec<(LatticeKey, Arc<SearchLattice>)>>,
     /// The map's islands, found when a plan first compares two routes.
     islands: OnceLock<Islands>,
+    /// The tangent graphs of the latest geodesics' radii, most recent last.
+    tangent_graphs: Mutex<Vec<(u64, Arc<MapGraph>)>>,
 }
 
 /// How many search lattices a [`Planner`] keeps: a lattice depends only on the map, the robot
@@ -51,6 +54,7 @@ impl Clone for Planner {
             obstacles: self.obstacles.clone(),
             lattices: Mutex::new(self.cached().clone()),
             islands: self.islands.clone(),
+            tangent_graphs: Mutex::new(Vec::new()),
         }
     }
 }
@@ -73,6 +77,7 @@ impl Planner {
             obstacles,
             lattices: Mutex::new(Vec::new()),
             islands: OnceLock::new(),
+            tangent_graphs: Mutex::new(Vec::new()),
         }
     }
 
@@ -106,6 +111,32 @@ impl Planner {
             cache.remove(0);
         }
         cache.push((key, Arc::clone(lattice)));
+    }
+
+    /// The tangent graph of radius bits `key`, if a recent geodesic made it.
+    pub(crate) fn tangent_graph(&self, key: u64) -> Option<Arc<MapGraph>> {
+        let cache = self
+            .tangent_graphs
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner);
+        cache
+            .iter()
+            .find(|(k, _)| *k == key)
+            .map(|(_, g)| Arc::clone(g))
+    }
+
+    /// Keeps `graph` as the most recent, dropping the least recent past
+    /// [`TANGENT_GRAPH_CACHE`].
+    pub(crate) fn keep_tangent_graph(&self, key: u64, graph: &Arc<MapGraph>) {
+        let mut cache = self
+            .tangent_graphs
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner);
+        cache.retain(|(k, _)| *k != key);
+        if cache.len() >= TANGENT_GRAPH_CACHE {
+            cache.remove(0);
+        }
+        cache.push((key, Arc::clone(graph)));
     }
 
     /// The map.
