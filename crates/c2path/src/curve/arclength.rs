@@ -428,13 +428,17 @@ impl ArcLengthTable {
                 Some(_) => l = gauss_length(b, mark.u, u),
                 None => {}
             }
-            let d1 = b.deriv(u);
+            // B′ and B″ at u from the mark's, as at the midpoint (2h = u − mark.u).
+            let (d1, d2) = (
+                mark.d1 + (mark.d2 + c * (2.0 * h)) * (2.0 * h),
+                mark.d2 + c * (4.0 * h),
+            );
             let speed = d1.norm();
             mark = Mark {
                 u,
                 s: mark.s + l,
                 d1,
-                d2: b.deriv2(u),
+                d2,
                 speed,
                 err,
                 ..mark

@@ -109,7 +109,7 @@ pub(crate) fn short_length_at(
     d1: Vector2<f64>,
     d2: Vector2<f64>,
 ) -> (f64, Option<f64>) {
-    let (m, h) = (0.5 * (a + b), 0.5 * (b - a));
+    let h = 0.5 * (b - a);
     // B′(m + t) = d1 + d2 t + c t² exactly (B′ is quadratic), so
     // q(t) = |d1|² + 2 d1·d2 t + (|d2|² + 2 d1·c) t² + 2 d2·c t³ + |c|² t⁴.
     let q0 = d1.norm_squared();
@@ -122,9 +122,11 @@ pub(crate) fn short_length_at(
     for rule in [&GAUSS4, &GAUSS5] {
         let r = rule.reach * h.abs();
         if r * (q[0] + r * (q[1] + r * (q[2] + r * q[3]))) <= 0.5 * q0 {
+            // B′ at the nodes m ± h x from its expansion about m.
             let mut sum = 0.0;
             for (x, w) in rule.nodes.iter().zip(rule.weights) {
-                sum += w * (seg.deriv(m - h * x).norm() + seg.deriv(m + h * x).norm());
+                let (even, odd) = (d1 + c * (h * x * h * x), d2 * (h * x));
+                sum += w * ((even - odd).norm() + (even + odd).norm());
             }
             return (sum * h, Some(rule.rel_error));
         }
