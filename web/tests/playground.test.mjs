@@ -494,10 +494,11 @@ describe('playground', () => {
 
   test('performance: re-plans on the maze (r = 0.2 m) measured for every method (logged; a 50 ms guard); the wasm size', async () => {
     // Targets are measured, not asserted (a timed test fails on a loaded machine and passes
-    // a slow build on a fast one): these medians go to the log and docs/performance.md. The
-    // guard only catches a pathological regression: 50 ms, ~8× today's slowest method (raw,
-    // 6.7 ms, safe 5.5 ms, on a 2.0 GHz EPYC at load 1.8; issue 14's 4 ms target is missed
-    // there, see docs/performance.md).
+    // a slow build on a fast one): these medians go to the log and docs/performance.md, with
+    // the core's own time beside them (the rest is the report's conversion to JavaScript).
+    // The guard only catches a pathological regression: 50 ms, ~14× today's slowest method
+    // (raw and safe 3.6 ms, the core alone 2.7 and 3.1 ms, on a 2.0 GHz EPYC at load 1.5;
+    // see docs/performance.md).
     const budget = Number(process.env.C2PATH_REPLAN_BUDGET_MS || 50);
     const budgetOf = () => budget;
     const wasm = readFileSync(join(WEB, 'pkg/c2path_wasm_bg.wasm'));
@@ -520,7 +521,8 @@ describe('playground', () => {
         results[m] = r;
         console.log(
           `# re-plan ${m}: median ${r.median.toFixed(3)} ms (p25 ${r.p25.toFixed(3)}, p75 ${r.p75.toFixed(3)}, min ${r.min.toFixed(3)}) ` +
-            `over ${r.n}; round medians ${rounds.map((x) => x.median.toFixed(2)).join(' / ')} ms; load ${loadavg()[0].toFixed(1)}`,
+            `over ${r.n}; round medians ${rounds.map((x) => x.median.toFixed(2)).join(' / ')} ms; ` +
+            `the core alone ${r.core_median.toFixed(3)} ms; load ${loadavg()[0].toFixed(1)}`,
         );
       }
       // An edit before every plan: the obstacle structure is rebuilt each time.

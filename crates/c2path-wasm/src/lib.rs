@@ -114,6 +114,69 @@ fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsValue> {
     Ok(value.serialize(&serde_wasm_bindgen::Serializer::json_compatible())?)
 }
 
+#[wasm_bindgen(inline_js = r#"
+export function rows(flat, width) {
+  const out = new Array(flat.length / width);
+  for (let i = 0, k = 0; i < out.length; i++, k += width) {
+    const row = new Array(width);
+    for (let j = 0; j < width; j++) row[j] = flat[k + j];
+    out[i] = row;
+  }
+  return out;
+}
+export function numbers(flat) {
+  const out = new Array(flat.length);
+  for (let i = 0; i < out.length; i++) out[i] = flat[i];
+  return out;
+}
+"#)]
+extern "C" {
+    /// The plain arrays of `width` numbers each that `flat` holds, in order.
+    fn rows(flat: &js_sys::Float64Array, width: usize) -> JsValue;
+    /// `flat` as a plain array of numbers.
+    fn numbers(flat: &js_sys::Float64Array) -> JsValue;
+}
+
+/// [`to_js`] of the [`PlanReport`] of `plan`, the same document, with its long arrays
+/// (`samples`, `waypoints`, `anchors` and the profile's `v`, `t`, `omega`, `omega_left`,
+/// `omega_right`) made in
+/// JavaScript from one copy of their numbers each: serde-wasm-bindgen crosses the boundary
+/// for every number, which took 2.2 ms of a 5.1 ms safe re-plan on the bundled maze.
+fn report_js(name: &str, mut plan: c2path::Plan, time_ms: f64) -> Result<JsValue, JsValue> {
+    let samples = std::mem::take(&mut plan.samples);
+    let points = [
+        ("waypoints", std::mem::take(&mut plan.waypoints)),
+        ("anchors", std::mem::take(&mut plan.anchors)),
+    ];
+    let profile = &mut plan.profile;
+    let series = [
+        ("v", std::mem::take(&mut profile.v)),
+        ("t", std::mem::take(&mut profile.t)),
+        ("omega", std::mem::take(&mut profile.omega)),
+        ("omega_left", std::mem::take(&mut profile.omega_left)),
+        ("omega_right", std::mem::take(&mut profile.omega_right)),
+    ];
+    let out = to_js(&PlanReport {
+        map: name,
+        plan: &plan,
+        time_ms,
+    })?;
+    let flat: Vec<f64> = samples.into_iter().flat_map(<[f64; 5]>::from).collect();
+    let samples = rows(&js_sys::Float64Array::from(&flat[..]), 5);
+    Reflect::set(&out, &"samples".into(), &samples)?;
+    for (key, points) in points {
+        let flat: Vec<f64> = points.iter().flat_map(|p| [p.x, p.y]).collect();
+        let points = rows(&js_sys::Float64Array::from(&flat[..]), 2);
+        Reflect::set(&out, &key.into(), &points)?;
+    }
+    let profile = Reflect::get(&out, &"profile".into())?;
+    for (key, values) in series {
+        let values = numbers(&js_sys::Float64Array::from(&values[..]));
+        Reflect::set(&profile, &key.into(), &values)?;
+    }
+    Ok(out)
+}
+
 /// Reads the argument `what` (a plain object) with serde into `T`, see [`inner::read`].
 fn from_js<T: for<'de> serde::Deserialize<'de>>(what: &str, value: JsValue) -> Result<T, JsValue> {
     if !value.is_object() || Array::is_array(&value) {
@@ -318,10 +381,6 @@ impl RawPlanner {
         let t0 = performance_now();
         let plan = self.planner().plan(start, goal, &options).map_err(core)?;
         let time_ms = performance_now() - t0;
-        to_js(&PlanReport {
-            map: &self.name,
-            plan: &plan,
-            time_ms,
-        })
+        report_js(&self.name, plan, time_ms)
     }
 }
