@@ -10,7 +10,6 @@ mod search;
 mod sight;
 mod tangent;
 
-use std::collections::HashMap;
 use std::sync::{Arc, Mutex, OnceLock, PoisonError};
 
 use nalgebra::{Point2, Vector2};
@@ -361,24 +360,33 @@ pub(crate) struct MapGraph {
     /// The work units finding the arcs cost: each query that reuses them is charged them
     /// again, so whether a budget suffices does not depend on the planner's history.
     work: usize,
-    /// Exact visibility tests already made, by tangent (`search::tangent_key`): true if clear.
-    clear: Mutex<HashMap<u64, bool>>,
+    /// Exact visibility tests already made: per source (arc and turn, `2 · arc + turn`), the
+    /// targets (likewise) of the tangents tested from it, and true if clear. A source makes
+    /// a few dozen tangents at most, so a scan of its list is cheaper than hashing.
+    clear: Mutex<Tested>,
     /// The quick rejection's deep cells, once a query has needed them (each query that
     /// starts using them is charged for making them, as if it made them).
     deep: OnceLock<DeepCells>,
+}
+
+/// The exact tests a [`MapGraph`] remembers, and how many.
+#[derive(Default)]
+struct Tested {
+    from: Vec<Vec<(u32, bool)>>,
+    count: usize,
 }
 
 /// How many [`MapGraph`]s a [`Planner`] keeps (one per radius; the safe method's gap routes
 /// use one or two radii per setting).
 pub(crate) const TANGENT_GRAPH_CACHE: usize = 4;
 
-/// The most exact visibility tests one [`MapGraph`] remembers: 2¹⁸, about 5 MB (each test it
+/// The most exact visibility tests one [`MapGraph`] remembers: 2¹⁸, 2 MB (each test it
 /// remembers saves one [`Obstacles::segment_clear`], about 1 µs).
 const MAX_REMEMBERED_TESTS: usize = 1 << 18;
 
 impl std::fmt::Debug for MapGraph {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let tests = self.clear.lock().map_or(0, |m| m.len());
+        let tests = self.clear.lock().map_or(0, |m| m.count);
         f.debug_struct("MapGraph")
             .field("corners", &self.corners)
             .field("arcs", &self.arcs.len())
@@ -416,23 +424,34 @@ impl MapGraph {
             corners,
             buckets,
             work: work.used - before,
-            clear: Mutex::new(HashMap::new()),
+            clear: Mutex::new(Tested::default()),
             deep: OnceLock::new(),
         })
     }
 
-    /// The remembered exact test of tangent `key`, if any.
-    pub(crate) fn remembered(&self, key: u64) -> Option<bool> {
-        let memo = self.clear.lock().unwrap_or_else(PoisonError::into_inner);
-        memo.get(&key).copied()
+    /// The remembered exact test of the tangent from `source` to `target` (each
+    /// `2 · arc + turn`), if any.
+    pub(crate) fn remembered(&self, source: u32, target: u32) -> Option<bool> {
+        let tested = self.clear.lock().unwrap_or_else(PoisonError::into_inner);
+        let list = tested.from.get(source as usize)?;
+        list.iter()
+            .find(|&&(t, _)| t == target)
+            .map(|&(_, clear)| clear)
     }
 
-    /// Remembers the exact test of tangent `key` (until [`MAX_REMEMBERED_TESTS`]).
-    pub(crate) fn remember(&self, key: u64, clear: bool) {
-        let mut memo = self.clear.lock().unwrap_or_else(PoisonError::into_inner);
-        if memo.len() < MAX_REMEMBERED_TESTS {
-            memo.insert(key, clear);
+    /// Remembers the exact test of the tangent from `source` to `target` (until
+    /// [`MAX_REMEMBERED_TESTS`]).
+    pub(crate) fn remember(&self, source: u32, target: u32, clear: bool) {
+        let mut tested = self.clear.lock().unwrap_or_else(PoisonError::into_inner);
+        let source = source as usize;
+        if tested.count >= MAX_REMEMBERED_TESTS || source >= 2 * self.arcs.len() {
+            return;
         }
+        if tested.from.len() <= source {
+            tested.from.resize_with(2 * self.arcs.len(), Vec::new);
+        }
+        tested.from[source].push((target, clear));
+        tested.count += 1;
     }
 }
 

@@ -123,7 +123,7 @@ impl Graph<'_> {
     fn visible(
         &self,
         [a, b]: [Point2<f64>; 2],
-        tangent: Option<u64>,
+        tangent: Option<[u32; 2]>,
         recent: &mut Recent,
         work: &mut Work,
         counters: &mut Counters,
@@ -149,12 +149,12 @@ impl Graph<'_> {
         }
         counters.exact_tests += 1;
         work.spend(HEAVY)?;
-        if let Some(key) = tangent {
-            if let Some(clear) = self.map.remembered(key) {
+        if let Some([from, to]) = tangent {
+            if let Some(clear) = self.map.remembered(from, to) {
                 return Ok(clear);
             }
             let clear = self.obstacles.segment_clear(a, b, self.r)?;
-            self.map.remember(key, clear);
+            self.map.remember(from, to, clear);
             return Ok(clear);
         }
         self.obstacles.segment_clear(a, b, self.r)
@@ -454,12 +454,12 @@ impl Graph<'_> {
     }
 }
 
-/// The key of the tangent from arc `from` turning `turn` to arc `to` turning `to_turn`: it
-/// is one segment of the map, whatever the query. (Arc indices are below 2³¹: an arc takes
-/// over 80 bytes.)
-fn tangent_key(from: u32, turn: Turn, to: u32, to_turn: Turn) -> u64 {
-    let node = |k: u32, t: Turn| 2 * u64::from(k) + t.index() as u64;
-    (node(from, turn) << 32) | node(to, to_turn)
+/// The tangent from arc `from` turning `turn` to arc `to` turning `to_turn`, as the nodes
+/// `2 · arc + turn` it joins: it is one segment of the map, whatever the query. (Arc indices
+/// are below 2³¹: an arc takes over 80 bytes.)
+fn tangent_key(from: u32, turn: Turn, to: u32, to_turn: Turn) -> [u32; 2] {
+    let node = |k: u32, t: Turn| 2 * k + t.index() as u32;
+    [node(from, turn), node(to, to_turn)]
 }
 
 /// The heap key of a cost: non-negative floats order as their bits.
