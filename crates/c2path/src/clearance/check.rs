@@ -35,7 +35,7 @@ impl Obstacles {
     /// curve's sample within the accuracy of `r − TOUCH_TOLERANCE` (an end touching a wall)
     /// is within the accuracy of its minimum.
     ///
-    /// The work is bounded: at most [`ClearanceOptions::max_pieces`] pieces are examined, and
+    /// The work is bounded: at most [`ClearanceOptions::with_max_pieces`] pieces are examined, and
     /// no segment is split deeper than 2⁻⁴⁰ of its parameter range; a piece left undecided
     /// makes the report not `certified` but never `collision_free` by mistake beyond that
     /// piece.
