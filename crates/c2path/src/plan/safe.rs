@@ -712,22 +712,36 @@ fn through_gaps(
     None
 }
 
-/// The sides of the robot's square window (side 2r) centred at `p` on which it overlaps
-/// blocked cells (or the outside of the map), one bit per diagonal quadrant: 1 lower left,
-/// 2 upper left, 4 lower right, 8 upper right (cells straddling p's row or column count for
-/// none). A window more than 64 cells wide counts as blocked on every side.
-fn blocked_sides(grid: &crate::map::OccupancyGrid, p: Point2<f64>, r: f64) -> u8 {
+/// The columns and rows of the cells that the square of side 2r centred at `p` overlaps
+/// (grid indices, possibly outside the grid); `None` if it spans more than 64 cells.
+fn window(
+    grid: &crate::map::OccupancyGrid,
+    p: Point2<f64>,
+    r: f64,
+) -> Option<(std::ops::Range<i64>, std::ops::Range<i64>)> {
     let res = grid.resolution();
     let o = grid.origin();
     let span = |c: f64, o: f64| ((c - r - o) / res).floor()..((c + r - o) / res).ceil();
     let (xs, ys) = (span(p.x, o.x), span(p.y, o.y));
     if xs.end - xs.start > 64.0 || ys.end - ys.start > 64.0 {
-        return 0b1111;
+        return None;
     }
-    let (xs, ys) = (
+    Some((
         xs.start as i64..xs.end as i64,
         ys.start as i64..ys.end as i64,
-    );
+    ))
+}
+
+/// The sides of the robot's square window (side 2r) centred at `p` on which it overlaps
+/// blocked cells (or the outside of the map), one bit per diagonal quadrant: 1 lower left,
+/// 2 upper left, 4 lower right, 8 upper right (cells straddling p's row or column count for
+/// none). A window more than 64 cells wide counts as blocked on every side.
+fn blocked_sides(grid: &crate::map::OccupancyGrid, p: Point2<f64>, r: f64) -> u8 {
+    let Some((xs, ys)) = window(grid, p, r) else {
+        return 0b1111;
+    };
+    let res = grid.resolution();
+    let o = grid.origin();
     // The columns left of p (a cell's right edge at or before p.x) come first in the window,
     // those right of it (its left edge at or after) last; the rows below and above likewise.
     let first = |range: &std::ops::Range<i64>, o: f64, test: &dyn Fn(f64) -> bool| {
@@ -1033,21 +1047,18 @@ mod tests {
     use super::*;
 
     /// `blocked_sides` (rows and column ranges) equals the cell-by-cell scan it replaced
-    /// (the oracle below) on random maps, points (inside, near and outside the map, on cell
+    /// (the oracle below, over the same `window`) on random maps, points (inside, near and outside the map, on cell
     /// edges) and radii.
     #[test]
     fn blocked_sides_equal_the_cell_by_cell_scan() {
         fn oracle(grid: &crate::map::OccupancyGrid, p: Point2<f64>, r: f64) -> u8 {
-            let res = grid.resolution();
-            let o = grid.origin();
-            let span = |c: f64, o: f64| ((c - r - o) / res).floor()..((c + r - o) / res).ceil();
-            let (xs, ys) = (span(p.x, o.x), span(p.y, o.y));
-            if xs.end - xs.start > 64.0 || ys.end - ys.start > 64.0 {
+            let Some((xs, ys)) = window(grid, p, r) else {
                 return 0b1111;
-            }
+            };
+            let (res, o) = (grid.resolution(), grid.origin());
             let mut sides = 0;
-            for iy in ys.start as i64..ys.end as i64 {
-                for ix in xs.start as i64..xs.end as i64 {
+            for iy in ys {
+                for ix in xs.clone() {
                     let blocked = usize::try_from(ix)
                         .ok()
                         .zip(usize::try_from(iy).ok())
