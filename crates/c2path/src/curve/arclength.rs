@@ -328,6 +328,15 @@ impl Mark {
     }
 }
 
+impl Mark {
+    /// B′ and B″ at parameter `mark.u + t`, from the mark's: B′ is quadratic and B″ linear,
+    /// so B′(u + t) = B′ + (B″ + ½B‴ t) t and B″(u + t) = B″ + B‴ t (exact up to rounding).
+    fn derivatives_at(&self, t: f64) -> Derivatives {
+        let c = self.c;
+        (self.d1 + (self.d2 + c * t) * t, self.d2 + c * (2.0 * t))
+    }
+}
+
 impl ArcLengthWalker<'_> {
     /// The point at arc length `s`, as [`ArcLengthTable::locate`] finds it (the same interval
     /// of the table, and a parameter whose arc length is within the table's accuracy of `s`).
@@ -418,9 +427,8 @@ impl ArcLengthTable {
             u = u0 + (s - s0) / (s1 - s0) * (u1 - u0);
         }
         for _ in 0..20 {
-            // B′ and B″ at the midpoint from the mark's (B′ quadratic, B″ linear, c = ½B‴).
             let h = 0.5 * (u - mark.u);
-            let (d1m, d2m) = (mark.d1 + (mark.d2 + c * h) * h, mark.d2 + c * (2.0 * h));
+            let (d1m, d2m) = mark.derivatives_at(h);
             let (mut l, bound) = short_length_at(b, c, mark.u, u, d1m, d2m);
             let mut err = mark.err;
             match bound {
@@ -428,11 +436,7 @@ impl ArcLengthTable {
                 Some(_) => l = gauss_length(b, mark.u, u),
                 None => {}
             }
-            // B′ and B″ at u from the mark's, as at the midpoint (2h = u − mark.u).
-            let (d1, d2) = (
-                mark.d1 + (mark.d2 + c * (2.0 * h)) * (2.0 * h),
-                mark.d2 + c * (4.0 * h),
-            );
+            let (d1, d2) = mark.derivatives_at(2.0 * h);
             let speed = d1.norm();
             mark = Mark {
                 u,
@@ -457,9 +461,7 @@ impl ArcLengthTable {
             if speed > 0.0 && newton > lo && newton < hi {
                 // Taylor: the step leaves a residual of ½ s″(ξ) du², at most ½ |B″| du².
                 if 0.5 * bend * du * du <= tol {
-                    let h = -du;
-                    let at = (mark.d1 + (mark.d2 + c * h) * h, mark.d2 + c * (2.0 * h));
-                    return (newton, mark, Some(at));
+                    return (newton, mark, Some(mark.derivatives_at(-du)));
                 }
                 u = newton;
             } else {
