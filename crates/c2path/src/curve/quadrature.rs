@@ -37,6 +37,24 @@ pub(crate) fn gauss_length(seg: &CubicBezier, a: f64, b: f64) -> f64 {
     sum * half
 }
 
+/// The nodes and weights of the 3-point Gauss–Legendre rule on [−1, 1] (√(3/5); 5/9, 8/9).
+const GAUSS3: [(f64, f64); 3] = [
+    (-0.774_596_669_241_483_4, 5.0 / 9.0),
+    (0.0, 8.0 / 9.0),
+    (0.774_596_669_241_483_4, 5.0 / 9.0),
+];
+
+/// `∫_a^b |B′(u)| du` (eq. 15) by the 3-point Gauss–Legendre rule (exact where |B′| is a
+/// polynomial of degree ≤ 5, so for a straight segment), without an error bound: for the
+/// quick samples of decisions, not the plan's arc lengths.
+pub(crate) fn gauss3_length(seg: &CubicBezier, a: f64, b: f64) -> f64 {
+    let (m, h) = (0.5 * (a + b), 0.5 * (b - a));
+    h * GAUSS3
+        .iter()
+        .map(|&(x, w)| w * seg.deriv(m + h * x).norm())
+        .sum::<f64>()
+}
+
 /// A shorter Gauss–Legendre rule for [`short_length_at`]: its nodes on [−1, 1] (positive half;
 /// a 0 node has half its weight here, as it is counted twice), the Bernstein ellipse E_ρ
 /// (foci at the interval's ends) inside which |B′| must be analytic, and the rule's error

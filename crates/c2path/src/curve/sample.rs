@@ -5,6 +5,7 @@ use nalgebra::Vector2;
 use super::arclength::{ArcLengthTable, Derivatives};
 use super::bezier::curvature_of;
 use super::curvature::CurvatureMax;
+use super::quadrature::gauss3_length;
 use super::spline::Spline;
 use crate::error::{Error, Result, finite, positive};
 
@@ -159,13 +160,6 @@ pub(crate) fn sample_with_peaks(
     Ok(out)
 }
 
-/// The nodes and weights of the 3-point Gauss–Legendre rule on [−1, 1].
-const GAUSS3: [(f64, f64); 3] = [
-    (-0.774_596_669_241_483_4, 5.0 / 9.0),
-    (0.0, 8.0 / 9.0),
-    (0.774_596_669_241_483_4, 5.0 / 9.0),
-];
-
 /// Samples of `spline` from its start while their arc length is at most `upto`, about every
 /// `step` (`lengths[i]` is segment i's length): each segment at equal parameter steps of
 /// about `step` of arc length — more where its largest |κ| (exact) would turn the tangent by
@@ -207,11 +201,7 @@ pub(crate) fn quick_samples(spline: &Spline, lengths: &[f64], upto: f64, step: f
             if u <= from {
                 continue;
             }
-            let (m, h) = (0.5 * (from + u), 0.5 * (u - from));
-            s += h * GAUSS3
-                .iter()
-                .map(|&(x, w)| w * b.deriv(m + h * x).norm())
-                .sum::<f64>();
+            s += gauss3_length(b, from, u);
             if s > upto {
                 return out;
             }
