@@ -27,12 +27,61 @@ use crate::search::{LatticePath, SearchLattice};
 pub struct Planner {
     grid: OccupancyGrid,
     obstacles: Obstacles,
-    /// The lattices used by the latest plans, most recent last (see [`LATTICE_CACHE`]).
-    lattices: Mutex<Vec<(LatticeKey, Arc<SearchLattice>)>>,
+    /// The lattices used by the latest plans (see [`LATTICE_CACHE`]).
+    lattices: RecentlyUsed<LatticeKey, SearchLattice>,
     /// The map's islands, found when a plan first compares two routes.
     islands: OnceLock<Islands>,
-    /// The tangent graphs of the latest geodesics' radii, most recent last.
-    tangent_graphs: Mutex<Vec<(u64, Arc<MapGraph>)>>,
+    /// The tangent graphs of the latest geodesics' radii (see `TANGENT_GRAPH_CACHE`).
+    tangent_graphs: RecentlyUsed<u64, MapGraph>,
+}
+
+/// The values of the latest few keys used, most recent last, dropping the least recent past
+/// `capacity`. A panic elsewhere while the list is held leaves it valid: every update is a
+/// single push or removal.
+#[derive(Debug)]
+struct RecentlyUsed<K, V> {
+    entries: Mutex<Vec<(K, Arc<V>)>>,
+    capacity: usize,
+}
+
+impl<K: Copy + PartialEq, V> RecentlyUsed<K, V> {
+    fn new(capacity: usize) -> Self {
+        RecentlyUsed {
+            entries: Mutex::new(Vec::new()),
+            capacity,
+        }
+    }
+
+    fn entries(&self) -> MutexGuard<'_, Vec<(K, Arc<V>)>> {
+        self.entries.lock().unwrap_or_else(PoisonError::into_inner)
+    }
+
+    /// The value kept for `key`, if any.
+    fn get(&self, key: K) -> Option<Arc<V>> {
+        let entries = self.entries();
+        entries
+            .iter()
+            .find(|(k, _)| *k == key)
+            .map(|(_, v)| Arc::clone(v))
+    }
+
+    /// Keeps `value` for `key` as the most recently used.
+    fn keep(&self, key: K, value: &Arc<V>) {
+        let mut entries = self.entries();
+        entries.retain(|(k, _)| *k != key);
+        if entries.len() >= self.capacity {
+            entries.remove(0);
+        }
+        entries.push((key, Arc::clone(value)));
+    }
+
+    /// A copy sharing the values kept.
+    fn share(&self) -> Self {
+        RecentlyUsed {
+            entries: Mutex::new(self.entries().clone()),
+            capacity: self.capacity,
+        }
+    }
 }
 
 /// How many search lattices a [`Planner`] keeps: a lattice depends only on the map, the robot
@@ -52,9 +101,9 @@ impl Clone for Planner {
         Planner {
             grid: self.grid.clone(),
             obstacles: self.obstacles.clone(),
-            lattices: Mutex::new(self.cached().clone()),
+            lattices: self.lattices.share(),
             islands: self.islands.clone(),
-            tangent_graphs: Mutex::new(Vec::new()),
+            tangent_graphs: RecentlyUsed::new(TANGENT_GRAPH_CACHE),
         }
     }
 }
@@ -75,16 +124,10 @@ impl Planner {
         Planner {
             grid,
             obstacles,
-            lattices: Mutex::new(Vec::new()),
+            lattices: RecentlyUsed::new(LATTICE_CACHE),
             islands: OnceLock::new(),
-            tangent_graphs: Mutex::new(Vec::new()),
+            tangent_graphs: RecentlyUsed::new(TANGENT_GRAPH_CACHE),
         }
-    }
-
-    /// The lattice cache (a panic elsewhere while it was held leaves it valid: every update
-    /// is a single push or removal).
-    fn cached(&self) -> MutexGuard<'_, Vec<(LatticeKey, Arc<SearchLattice>)>> {
-        self.lattices.lock().unwrap_or_else(PoisonError::into_inner)
     }
 
     /// The lattice of these settings, from the cache if a recent plan used it.
@@ -95,8 +138,8 @@ impl Planner {
         margin: f64,
     ) -> Result<(LatticeKey, Arc<SearchLattice>)> {
         let key = [r.to_bits(), cell.to_bits(), margin.to_bits()];
-        if let Some((_, l)) = self.cached().iter().find(|(k, _)| *k == key) {
-            return Ok((key, Arc::clone(l)));
+        if let Some(l) = self.lattices.get(key) {
+            return Ok((key, l));
         }
         let lattice = SearchLattice::with_margin(&self.grid, r, cell, margin)?;
         Ok((key, Arc::new(lattice)))
@@ -105,38 +148,18 @@ impl Planner {
     /// Keeps `lattice` as the most recently used, dropping the least recent past
     /// [`LATTICE_CACHE`].
     pub(super) fn keep(&self, key: LatticeKey, lattice: &Arc<SearchLattice>) {
-        let mut cache = self.cached();
-        cache.retain(|(k, _)| *k != key);
-        if cache.len() >= LATTICE_CACHE {
-            cache.remove(0);
-        }
-        cache.push((key, Arc::clone(lattice)));
+        self.lattices.keep(key, lattice);
     }
 
     /// The tangent graph of radius bits `key`, if a recent geodesic made it.
     pub(crate) fn tangent_graph(&self, key: u64) -> Option<Arc<MapGraph>> {
-        let cache = self
-            .tangent_graphs
-            .lock()
-            .unwrap_or_else(PoisonError::into_inner);
-        cache
-            .iter()
-            .find(|(k, _)| *k == key)
-            .map(|(_, g)| Arc::clone(g))
+        self.tangent_graphs.get(key)
     }
 
     /// Keeps `graph` as the most recent, dropping the least recent past
-    /// [`TANGENT_GRAPH_CACHE`].
+    /// `TANGENT_GRAPH_CACHE`.
     pub(crate) fn keep_tangent_graph(&self, key: u64, graph: &Arc<MapGraph>) {
-        let mut cache = self
-            .tangent_graphs
-            .lock()
-            .unwrap_or_else(PoisonError::into_inner);
-        cache.retain(|(k, _)| *k != key);
-        if cache.len() >= TANGENT_GRAPH_CACHE {
-            cache.remove(0);
-        }
-        cache.push((key, Arc::clone(graph)));
+        self.tangent_graphs.keep(key, graph);
     }
 
     /// The map.
