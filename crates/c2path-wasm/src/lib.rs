@@ -139,9 +139,9 @@ extern "C" {
 
 /// [`to_js`] of the [`PlanReport`] of `plan`, the same document, with its long arrays
 /// (`samples`, `waypoints`, `anchors` and the profile's `v`, `t`, `omega`, `omega_left`,
-/// `omega_right`) made in
-/// JavaScript from one copy of their numbers each: serde-wasm-bindgen crosses the boundary
-/// for every number, which took 2.2 ms of a 5.1 ms safe re-plan on the bundled maze.
+/// `omega_right`) made in JavaScript from one copy of their numbers each: serde-wasm-bindgen
+/// crosses the boundary for every number, which took 2.2 ms of a 5.1 ms safe re-plan on the
+/// bundled maze.
 fn report_js(name: &str, mut plan: c2path::Plan, time_ms: f64) -> Result<JsValue, JsValue> {
     let samples = std::mem::take(&mut plan.samples);
     let points = [
