@@ -103,6 +103,27 @@ fn non_positive_and_absurd_sizes_exit_2() {
 }
 
 #[test]
+fn speed_profile_limits_outside_their_range_exit_2() {
+    // Positive, but so small or large that a speed rounds to 0 or a square to ∞ (the travel
+    // time was ∞, printed `inf` and written as JSON `null`): each is named, with its range.
+    for (flag, name, v) in [
+        ("--max-wheel-speed", "max wheel speed", "5e-324"),
+        ("--wheel-radius", "wheel radius", "1e-7"),
+        ("--wheel-separation", "wheel separation", "1e308"),
+        ("--max-speed", "max speed", "2e6"),
+        ("--max-accel", "max acceleration", "1e7"),
+        ("--max-lateral-accel", "max lateral acceleration", "5e-324"),
+        ("--max-angular-accel", "max angular acceleration", "1e-9"),
+    ] {
+        let line = fails(&["plan", flag, v], 2);
+        assert!(
+            line.contains(name) && line.contains("must be between 1e-6 and 1e6"),
+            "{flag} {v}: {line}"
+        );
+    }
+}
+
+#[test]
 fn start_equal_to_goal_exits_2() {
     let line = fails(
         &["plan", "--start", "0.55,7.925,0", "--goal", "0.55,7.925,90"],

@@ -76,7 +76,7 @@ pub use plan::{
     LATTICE_CACHE, Plan, PlanOptions, Planner, Pose, SafeOutcome, SafeReport, SearchStats, Turn,
     plan, push_from_walls, safe_smooth,
 };
-pub use profile::{Profile, ProfileOptions, speed_profile};
+pub use profile::{PROFILE_LIMITS, Profile, ProfileOptions, speed_profile};
 pub use resample::{Method, equidistant_points, regression_search, reproduce};
 pub use search::{
     LatticePath, MAX_LATTICE_CELLS, MAX_WINDOW, Node, SNAP_RADIUS_CELLS, SearchAlgorithm,

@@ -36,10 +36,18 @@
 //! below the slack of any real robot.
 
 use crate::curve::{Sample, check_samples};
-use crate::error::{Error, Result, finite, positive};
+use crate::error::{Error, Result, finite};
 
 /// The most samples [`speed_profile`] accepts (as many as a plan may have).
 const MAX_PROFILE_SAMPLES: usize = 10_000_000;
+
+/// The range every limit of [`ProfileOptions`] must lie in, in its SI unit (m, m/s, m/s²,
+/// rad/s, rad/s²): from a micrometre-sized, micrometre-per-second robot to one of a thousand
+/// kilometres. Within it every speed, time and wheel speed of a profile is finite (a travel
+/// time of 10¹⁹ s at most on the longest path); beyond it a positive limit could still round
+/// a speed to 0 (5·10⁻³²⁴ rad/s for the wheels gave a travel time of ∞, JSON `null`) or a
+/// square to ∞.
+pub const PROFILE_LIMITS: std::ops::RangeInclusive<f64> = 1e-6..=1e6;
 
 /// Limits of the differential-drive robot, with defaults for the paper's Ø 0.4 m robot.
 ///
@@ -212,15 +220,27 @@ impl ProfileOptions {
     ///
     /// # Errors
     /// [`Error::NonFinite`] or [`Error::OutOfRange`] naming the first bad setting: every limit
-    /// must be finite and > 0, the start and end speeds finite and ≥ 0.
+    /// must be finite and within [`PROFILE_LIMITS`] (10⁻⁶ to 10⁶), the start and end speeds
+    /// finite and ≥ 0.
     pub fn validate(&self) -> Result<()> {
-        positive("wheel radius", self.wheel_radius)?;
-        positive("wheel separation", self.wheel_separation)?;
-        positive("max speed", self.max_speed)?;
-        positive("max acceleration", self.max_accel)?;
-        positive("max lateral acceleration", self.max_lateral_accel)?;
-        positive("max wheel speed", self.max_wheel_speed)?;
-        positive("max angular acceleration", self.max_angular_accel)?;
+        for (name, v) in [
+            ("wheel radius", self.wheel_radius),
+            ("wheel separation", self.wheel_separation),
+            ("max speed", self.max_speed),
+            ("max acceleration", self.max_accel),
+            ("max lateral acceleration", self.max_lateral_accel),
+            ("max wheel speed", self.max_wheel_speed),
+            ("max angular acceleration", self.max_angular_accel),
+        ] {
+            finite(name, v)?;
+            if !PROFILE_LIMITS.contains(&v) {
+                return Err(Error::OutOfRange {
+                    name,
+                    value: v,
+                    expected: "must be between 1e-6 and 1e6",
+                });
+            }
+        }
         for (name, v) in [
             ("start speed", self.start_speed),
             ("end speed", self.end_speed),
@@ -606,6 +626,63 @@ mod tests {
                 "{bad:?}"
             );
         }
+    }
+
+    #[test]
+    fn limits_outside_their_range_are_refused_and_within_it_every_time_is_finite() {
+        let o = ProfileOptions::default();
+        // Found by the `plan` fuzz target: 5e-324 rad/s passed as > 0, the wheels' top speed
+        // rounded to 0 and the travel time was ∞.
+        for (name, bad) in [
+            ("max wheel speed", o.clone().with_max_wheel_speed(5e-324)),
+            ("max acceleration", o.clone().with_max_accel(9.9e-7)),
+            ("wheel separation", o.clone().with_wheel_separation(1e308)),
+            ("max speed", o.clone().with_max_speed(1.01e6)),
+            (
+                "max angular acceleration",
+                o.clone().with_max_angular_accel(1e300),
+            ),
+        ] {
+            let e = speed_profile(&[0.0, 1.0], &[0.0, 0.0], &bad).unwrap_err();
+            assert!(
+                matches!(e, Error::OutOfRange { name: n, .. } if n == name),
+                "{e}"
+            );
+        }
+        // Every corner of the range, on 10 km with a spike of κ = 10⁶ 1/m at its middle.
+        let s: Vec<f64> = (0..=1000).map(|i| f64::from(i) * 10.0).collect();
+        let k: Vec<f64> = (0..=1000)
+            .map(|i| if i == 500 { 1e6 } else { 0.0 })
+            .collect();
+        for corner in 0..128u32 {
+            let pick = |bit: u32| if corner >> bit & 1 == 1 { 1e6 } else { 1e-6 };
+            let o = ProfileOptions::default()
+                .with_wheel_radius(pick(0))
+                .with_wheel_separation(pick(1))
+                .with_max_speed(pick(2))
+                .with_max_accel(pick(3))
+                .with_max_lateral_accel(pick(4))
+                .with_max_wheel_speed(pick(5))
+                .with_max_angular_accel(pick(6));
+            let p = speed_profile(&s, &k, &o).unwrap();
+            assert!(p.travel_time.is_finite() && p.travel_time > 0.0, "{o:?}");
+            for series in [&p.v, &p.t, &p.omega, &p.omega_left, &p.omega_right] {
+                assert!(series.iter().all(|x| x.is_finite()), "{o:?}");
+            }
+            assert!(o.turn_duration(std::f64::consts::PI).is_finite(), "{o:?}");
+        }
+        // The slowest robot on a straight 10 km: the wheels' rim speed ω r_w = 10⁻¹² m/s
+        // binds, rest to rest L/v + v/a.
+        let slow = ProfileOptions::default()
+            .with_wheel_radius(1e-6)
+            .with_wheel_separation(1e-6)
+            .with_max_speed(1e-6)
+            .with_max_accel(1e-6)
+            .with_max_lateral_accel(1e-6)
+            .with_max_wheel_speed(1e-6)
+            .with_max_angular_accel(1e-6);
+        let p = speed_profile(&s, &vec![0.0; s.len()], &slow).unwrap();
+        assert!(close(p.travel_time, 1e4 / 1e-12 + 1e-12 / 1e-6, 1e-12));
     }
 
     fn options() -> impl Strategy<Value = ProfileOptions> {
