@@ -1,13 +1,15 @@
 //! The one-call planner on small arbitrary grids with arbitrary options and poses.
 //!
 //! Invariant: every input gives a typed error, or a plan whose curve starts and ends at the
-//! poses, is C² at every joint, and whose numbers are finite; never a panic, a hang (libFuzzer
-//! `-timeout`) or a huge allocation (`-rss_limit_mb`).
+//! poses, is C² at every joint, and whose numbers are finite; under a curvature bound its
+//! (exact) max |κ| is within it; its turns in place are finite; never a panic, a hang
+//! (libFuzzer `-timeout`) or a huge allocation (`-rss_limit_mb`).
 #![no_main]
 
 use c2path::nalgebra::Point2;
 use c2path::{
-    Method, Occupancy, OccupancyGrid, PlanOptions, Planner, Pose, SearchAlgorithm, Spline,
+    EndTurns, Method, Occupancy, OccupancyGrid, PlanOptions, Planner, Pose, ProfileOptions,
+    SearchAlgorithm, Spline,
 };
 use libfuzzer_sys::arbitrary::{self, Arbitrary};
 use libfuzzer_sys::fuzz_target;
@@ -34,6 +36,12 @@ struct Input {
     accuracy: Option<Num>,
     method: u8,
     search: u8,
+    end_turns: Option<u8>,
+    /// In units of 1/r.
+    max_curvature: Option<Num>,
+    /// The wheels (radius, separation, top speed) and the turn's angular acceleration: they
+    /// decide the turns in place and their durations.
+    wheels: Option<(Num, Num, Num, Num)>,
 }
 
 fuzz_target!(|input: Input| {
@@ -80,6 +88,21 @@ fuzz_target!(|input: Input| {
         )
         .with_method(Method::ALL[usize::from(input.method) % Method::ALL.len()])
         .with_search(SearchAlgorithm::ALL[usize::from(input.search) % SearchAlgorithm::ALL.len()]);
+    if let Some(e) = input.end_turns {
+        options = options.with_end_turns(EndTurns::ALL[usize::from(e) % EndTurns::ALL.len()]);
+    }
+    let limit = input
+        .max_curvature
+        .map(|k| k.get(|v| (v + 1.0) / (16.0 * r)));
+    options = options.with_max_curvature(limit);
+    if let Some((radius, separation, speed, accel)) = input.wheels {
+        let profile = ProfileOptions::default()
+            .with_wheel_radius(radius.get(|v| (v + 1.0) / 512.0))
+            .with_wheel_separation(separation.get(|v| (v + 1.0) / 256.0))
+            .with_max_wheel_speed(speed.get(|v| (v + 1.0) / 8.0))
+            .with_max_angular_accel(accel.get(|v| (v + 1.0) / 8.0));
+        options = options.with_profile(profile);
+    }
     if let Some(a) = input.accuracy {
         options = options.with_accuracy(a.get(|v| 10f64.powi(-(v as i32 % 14))));
     }
@@ -92,6 +115,18 @@ fuzz_target!(|input: Input| {
     assert!(plan.length.is_finite());
     assert!(plan.length >= (goal.position - start.position).norm() * (1.0 - 1e-9));
     assert!(!plan.max_abs_curvature.is_nan());
+    if let Some(k) = limit {
+        assert!(
+            plan.max_abs_curvature <= k,
+            "max |κ| {} over the bound {k}",
+            plan.max_abs_curvature
+        );
+    }
+    assert!(plan.profile.travel_time.is_finite() && plan.profile.travel_time >= 0.0);
+    for t in &plan.turns {
+        assert!(t.from.is_finite() && t.to.is_finite());
+        assert!(t.duration.is_finite() && t.duration >= 0.0);
+    }
     check_c2(&plan.spline);
     for s in &plan.samples {
         assert!(s.s.is_finite() && s.x.is_finite() && s.y.is_finite() && s.heading.is_finite());
