@@ -2,7 +2,9 @@
 //! sampling and max |κ| with arbitrary accuracies.
 //!
 //! Invariant: a typed error, or a curve that interpolates the anchors, leaves and enters along
-//! the headings and is C²; never a panic, hang or huge allocation.
+//! the headings and is C², whose reported max |κ| is never below |κ| anywhere on it (checked
+//! at 65 points a segment, where f64 evaluates κ to better than 10⁻¹¹); never a panic, hang or
+//! huge allocation.
 #![no_main]
 
 use c2path::nalgebra::Point2;
@@ -51,16 +53,31 @@ fuzz_target!(|input: Input| {
         assert!(d1 <= 1e-9 * dscale, "C1 gap {d1} at scale {dscale}");
         assert!(d2 <= 1e-6 * dscale, "C2 gap {d2} at scale {dscale}");
     }
-    // The end tangents point along the headings (eq. 12–14).
+    // The end tangents point along the headings (eq. 12–14), as far as the coordinates can
+    // say: the control point chord/3 from the end is rounded to the grid of its coordinates
+    // (two anchors 2.5·10⁻⁸ m apart at x = −8577 m leave its direction 2·10⁻⁴ rad off).
     for (d, hd) in [
         (segs[0].deriv(0.0), sh),
         (segs[segs.len() - 1].deriv(1.0), gh),
     ] {
         let u = d.normalize();
-        assert!((u.x - hd.cos()).abs() < 1e-6 && (u.y - hd.sin()).abs() < 1e-6);
+        let tol = 1e-6 + 8.0 * f64::EPSILON * scale / (d.norm() / 3.0);
+        assert!(
+            (u.x - hd.cos()).abs() < tol && (u.y - hd.sin()).abs() < tol,
+            "end tangent {u:?} against heading {hd} (tolerance {tol})"
+        );
     }
     let k = spline.max_abs_curvature_at();
     assert!(!k.value.is_nan() && k.value >= 0.0 && k.segment < segs.len());
+    for seg in segs {
+        let m = seg.max_abs_curvature().value;
+        assert!(
+            m <= k.value,
+            "a segment's max {m} above the curve's {}",
+            k.value
+        );
+        never_below(seg, m);
+    }
     let acc = input.accuracy.get(|v| 10f64.powf(v / 8.0));
     let Ok(table) = ArcLengthTable::new(&spline, acc) else {
         return;
@@ -78,3 +95,33 @@ fuzz_target!(|input: Input| {
         }
     }
 });
+
+/// |κ| at 65 points of `seg` (f64, from the control points) is at most `max` (10⁻⁹ relative),
+/// wherever that evaluation is well conditioned: the control polygon's differences at least
+/// 10⁻² of its coordinates, |B′| at least 10⁻² of them, and B′ × B″ not cancelling by more
+/// than 10⁴ (then κ is within about 10⁻¹¹ of the exact curve's).
+fn never_below(seg: &c2path::CubicBezier, max: f64) {
+    let p = seg.points;
+    let scale = p.iter().map(|q| q.coords.amax()).fold(0.0, f64::max);
+    let size = p
+        .windows(2)
+        .map(|w| (w[1] - w[0]).amax())
+        .fold(0.0, f64::max);
+    if !(size > 1e-2 * scale) || !scale.is_finite() {
+        return;
+    }
+    for j in 0..=64 {
+        let u = f64::from(j) / 64.0;
+        let (d1, d2) = (seg.deriv(u), seg.deriv2(u));
+        let cross = d1.perp(&d2).abs();
+        let speed = d1.norm();
+        let kappa = cross / (speed * speed * speed);
+        let cancel = speed * d2.norm() / cross;
+        if kappa.is_finite() && cancel < 1e4 && speed > 1e-2 * size {
+            assert!(
+                kappa <= max * (1.0 + 1e-9),
+                "|κ({u})| = {kappa} above the max {max}"
+            );
+        }
+    }
+}
