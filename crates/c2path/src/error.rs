@@ -126,7 +126,7 @@ pub enum Error {
         budget: usize,
     },
     /// No curve within the curvature bound was found (see `PlanOptions::with_max_curvature`).
-    #[error("no path within max curvature {} 1/m (best found: {} 1/m at s = {:.3} m)", num(.limit), num(.best), .at)]
+    #[error("no path within max curvature {} 1/m (best found: {} 1/m at s = {:.3} m)", num(.limit), num_up(.best), .at)]
     CurvatureBound {
         /// The bound K (1/m).
         limit: f64,
@@ -249,6 +249,31 @@ impl std::fmt::Display for Num {
     }
 }
 
+/// A computed value as an error message shows it, rounded *up* to four significant digits
+/// (`3.892` for 3.8910579…), so that a message never shows a value that missed a bound as one
+/// that meets it; extreme magnitudes and non-finite values as [`num`] shows them.
+pub(crate) fn num_up(value: &f64) -> NumUp {
+    NumUp(*value)
+}
+
+/// See [`num_up`].
+pub(crate) struct NumUp(f64);
+
+impl std::fmt::Display for NumUp {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let v = self.0;
+        if !(v > 0.0 && v.is_finite() && (1e-4..1e9).contains(&v)) {
+            return num(&v).fmt(f);
+        }
+        // 10^(3 − e) with e the decimal exponent: four digits before the ceiling.
+        let exponent = v.log10().floor() as i32;
+        let scale = 10f64.powi(3 - exponent);
+        let up = (v * scale).ceil() / scale;
+        let decimals = (3 - exponent).max(0) as usize;
+        write!(f, "{up:.decimals$}")
+    }
+}
+
 /// A cell count as an error message shows it: exact up to 10⁹, then `8.50e19`.
 pub(crate) fn count(cells: u128) -> String {
     if cells < 1_000_000_000 {
@@ -333,5 +358,42 @@ mod tests {
         );
         let with_end = all.iter().filter(|e| e.end() == Some(End::Goal)).count();
         assert_eq!(with_end, 3);
+    }
+
+    /// The curvature error shows the best value rounded up to four significant digits, never
+    /// at or below the bound it missed, and the bound as given.
+    #[test]
+    fn curvature_bound_message_rounds_the_best_value_up() {
+        let message = |limit: f64, best: f64| {
+            Error::CurvatureBound {
+                limit,
+                best,
+                at: 3.578,
+            }
+            .to_string()
+        };
+        assert_eq!(
+            message(0.5, 3.8910579789913737),
+            "no path within max curvature 0.5 1/m (best found: 3.892 1/m at s = 3.578 m)"
+        );
+        let shown = |best: f64| num_up(&best).to_string();
+        assert_eq!(shown(2014.7230177834845), "2015");
+        assert_eq!(shown(12345.6), "12350");
+        assert_eq!(shown(0.012341), "0.01235");
+        assert_eq!(shown(2.0), "2.000");
+        assert_eq!(shown(2.0000001), "2.001");
+        assert_eq!(shown(f64::INFINITY), "inf");
+        assert_eq!(shown(3e12), "3e12");
+        // Rounding up: the value shown is never below the value, over many magnitudes.
+        for i in 0..2000 {
+            let v = 1.0001f64.powi(i * 37) * 1.7e-4;
+            if v < 1e9 {
+                let back: f64 = shown(v).parse().unwrap();
+                assert!(
+                    back >= v && back <= v * 1.001 + 1e-12,
+                    "{v} shown as {back}"
+                );
+            }
+        }
     }
 }
