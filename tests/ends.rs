@@ -304,3 +304,83 @@ fn ends_exactly_r_from_a_wall_are_certified_and_drivable() {
         );
     }
 }
+
+/// Two random queries on the bundled maze whose curves follow a diagonal gap (the route of
+/// a disk slightly larger than the robot), where the refinement packs anchors. Before the
+/// refined anchors were graded, the first reached |κ| = 3.3·10¹⁰ 1/m 0.8 m before the goal
+/// (gaps of 3.2 cm beside 19.9 cm); before the finished curve's ends were checked, the
+/// second's refinement bent its start to 25.8 1/m (5.2/r) after the sketch had been judged
+/// gentle enough to keep the start heading. Now both stay within 4/r (the exact maximum,
+/// and a dense search below it), certified, with no neighbouring anchor gaps more than
+/// 2.5 times apart, and the second turns in place at the start.
+#[test]
+fn refined_curves_through_gaps_stay_drivable() {
+    let (grid, _) = c2path_suite::maze();
+    let planner = Planner::new(grid);
+    let options = PlanOptions::default();
+    let r = options.robot_radius();
+    let deg = PI / 180.0;
+    let queries = [
+        (
+            Pose::new(
+                0.766_139_545_863_851_6,
+                2.046_546_405_315_422,
+                -29.109_944_314_272_497 * deg,
+            ),
+            Pose::new(
+                5.532_650_040_608_67,
+                1.352_081_049_888_680_4,
+                14.646_918_791_571_295 * deg,
+            ),
+        ),
+        (
+            Pose::new(
+                2.712_354_840_116_775,
+                3.472_289_664_206_013_3,
+                -44.756_385_655_098_54 * deg,
+            ),
+            Pose::new(
+                0.774_295_159_848_550_6,
+                1.844_024_140_531_388_6,
+                -144.558_327_398_592_7 * deg,
+            ),
+        ),
+    ];
+    for (i, (start, goal)) in queries.into_iter().enumerate() {
+        let plan = planner.plan(start, goal, &options).unwrap();
+        let safe = plan.safe.unwrap();
+        assert!(safe.through_gap && safe.rounds > 0, "{i}: {safe:?}");
+        assert!(plan.clearance.certified, "{i}");
+        let dense = dense_max_curvature(&plan);
+        assert!(dense <= plan.max_abs_curvature * (1.0 + 1e-9), "{i}");
+        assert!(
+            plan.max_abs_curvature <= 4.0 / r,
+            "{i}: {} 1/m",
+            plan.max_abs_curvature
+        );
+        let anchors = plan.spline.anchors();
+        let gaps: Vec<f64> = anchors.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
+        for w in gaps.windows(2) {
+            assert!(w[0] <= 2.5 * w[1] && w[1] <= 2.5 * w[0], "{i}: {w:?}");
+        }
+        for t in &plan.turns {
+            let tangent = match t.at {
+                c2path::End::Start => start_tangent(&plan),
+                c2path::End::Goal => end_tangent(&plan),
+            };
+            let curve_side = if t.at == c2path::End::Start {
+                t.to
+            } else {
+                t.from
+            };
+            assert!(turn(tangent, curve_side).abs() < 1e-9, "{i}: {t:?}");
+        }
+        if i == 1 {
+            assert!(
+                plan.turns.iter().any(|t| t.at == c2path::End::Start),
+                "{:?}",
+                plan.turns
+            );
+        }
+    }
+}

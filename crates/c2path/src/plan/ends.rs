@@ -365,13 +365,44 @@ fn least_time(length: f64, profile: &ProfileOptions) -> f64 {
     }
 }
 
+/// The exact largest |κ| (1/m) of the segments of `curve` at its start and at its goal that
+/// [`faster_to_turn`] judges an end by: those within `2 × spacing` of control polygon from
+/// the end (at most half the curve's, at least one segment).
+fn end_peaks(curve: &Spline, spacing: f64) -> [f64; 2] {
+    let segs = curve.segments();
+    let total: f64 = segs.iter().map(|b| b.control_polygon_length()).sum();
+    let span = (2.0 * spacing).min(total / 2.0);
+    let peak = |end: &mut dyn Iterator<Item = &CubicBezier>| {
+        let (mut taken, mut peak) = (0.0, 0.0f64);
+        for (i, b) in end.enumerate() {
+            if i > 0 && taken >= span {
+                break;
+            }
+            taken += b.control_polygon_length();
+            let value = b.max_abs_curvature().value;
+            // NaN (never from the exact maximum) counts as unbounded.
+            peak = if value.is_nan() {
+                f64::INFINITY
+            } else {
+                peak.max(value)
+            };
+        }
+        peak
+    };
+    [peak(&mut segs.iter()), peak(&mut segs.iter().rev())]
+}
+
 /// Builds the curve along `path` for the requested headings, its ends decided by the
 /// options' [`EndTurns`]: turned or not as asked, or, for [`EndTurns::Auto`], sketched first
 /// along both headings and then again with turns wherever [`faster_to_turn`] says so.
 /// `sketch` gives the first curve for some ends (`curve` names it inside what `sketch`
 /// returns), `finish` makes the plan's curve of it (the safe method refines it until
-/// certified): only the ends decided are finished. `obstacles` keep the turned ends off the
-/// walls ([`end_legs`]).
+/// certified; `done` names that curve and says whether it is certified): only the ends
+/// decided are finished. With [`EndTurns::Auto`], an end that was not turned but whose
+/// finished curve turns tighter than [`PlanOptions::end_curvature`] there (the refinement
+/// moves anchors near the end, which the sketch's test did not see) is turned too and
+/// finished again, and that curve kept if it is no less certified and its ends' peak lower.
+/// `obstacles` keep the turned ends off the walls ([`end_legs`]).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn build<S, T>(
     path: &[Point2<f64>],
@@ -380,8 +411,9 @@ pub(super) fn build<S, T>(
     options: &PlanOptions,
     obstacles: &Obstacles,
     curve: impl Fn(&S) -> &Spline,
+    done: impl Fn(&T) -> (&Spline, bool),
     mut sketch: impl FnMut(&Ends) -> Result<S>,
-    finish: impl FnOnce(S) -> Result<T>,
+    mut finish: impl FnMut(S) -> Result<T>,
 ) -> Result<(T, Ends)> {
     let mode = options.end_turns();
     let legs = end_legs(path, obstacles, options);
@@ -406,11 +438,30 @@ pub(super) fn build<S, T>(
     )?;
     // (A pinned end is turned already: the curve leaves it along its leg, no turn there.)
     let turn = [turn[0] || pinned[0], turn[1] || pinned[1]];
-    if turn == pinned {
-        return Ok((finish(first)?, ends));
+    let (finished, ends) = if turn == pinned {
+        (finish(first)?, ends)
+    } else {
+        let ends = with_turns(path, start_heading, goal_heading, turn, legs, profile);
+        (finish(sketch(&ends)?)?, ends)
+    };
+    let (spline, certified) = done(&finished);
+    let peaks = end_peaks(spline, options.spacing());
+    let limit = options.end_curvature();
+    let tight = [0, 1].map(|k| !turn[k] && peaks[k] > limit);
+    if tight == [false; 2] {
+        return Ok((finished, ends));
     }
-    let ends = with_turns(path, start_heading, goal_heading, turn, legs, profile);
-    Ok((finish(sketch(&ends)?)?, ends))
+    let again = [turn[0] || tight[0], turn[1] || tight[1]];
+    let turned = with_turns(path, start_heading, goal_heading, again, legs, profile);
+    let retried = finish(sketch(&turned)?)?;
+    let (retried_spline, retried_certified) = done(&retried);
+    let retried_peaks = end_peaks(retried_spline, options.spacing());
+    let highest = |p: [f64; 2]| p[0].max(p[1]);
+    if (retried_certified || !certified) && highest(retried_peaks) < highest(peaks) {
+        Ok((retried, turned))
+    } else {
+        Ok((finished, ends))
+    }
 }
 
 #[cfg(test)]

@@ -319,6 +319,7 @@ impl Planner {
             options,
             &self.obstacles,
             |s| s,
+            |s| (s, true),
             |ends| self.paper_curve(method, &waypoints, ends, options),
             Ok,
         )?;

@@ -469,6 +469,9 @@ impl Smoothing<'_> {
             options,
             obstacles,
             |first: &Sketch| &first.spline,
+            |(spline, clearance, _): &(Spline, ClearanceReport, SafeReport)| {
+                (spline, clearance.certified)
+            },
             |ends| {
                 let input = Refinement {
                     start_heading: ends.start_heading,
@@ -935,6 +938,7 @@ fn refine(first: Sketch<'_>) -> Result<(Spline, ClearanceReport, SafeReport)> {
             // query must not fail with "bad anchors"); the fallback below is bounded.
             break;
         }
+        grade(&mut next, waypoints);
         anchors = next;
         spline = fit(&mut anchors, hs, hg)?;
         clearance = check(&spline)?;
@@ -954,6 +958,7 @@ fn refine(first: Sketch<'_>) -> Result<(Spline, ClearanceReport, SafeReport)> {
                 }
             })
             .collect();
+        grade(&mut anchors, waypoints);
         let dense = fit(&mut anchors, hs, hg)?;
         let dense_clearance = check(&dense)?;
         if dense_clearance.certified || dense_clearance.min_distance > clearance.min_distance {
@@ -963,6 +968,56 @@ fn refine(first: Sketch<'_>) -> Result<(Spline, ClearanceReport, SafeReport)> {
     }
     report.added_anchors = spline.len() as isize + 1 - initial;
     Ok((spline, clearance, report))
+}
+
+/// The largest ratio of neighbouring anchor gaps that [`grade`] leaves: 2.5, above the 2 of
+/// a gap halved beside an unsplit one (a split must not make its neighbour split in turn,
+/// along the whole path, by a rounding), and low enough that a segment's tangent handles
+/// ((2.5 + 1)/6 of its chord, about) stay shorter than its chord.
+const MAX_GAP_RATIO: f64 = 2.5;
+
+/// Splits every gap between anchors (at its middle in t, on the polyline) that is more than
+/// [`MAX_GAP_RATIO`] times as long as a neighbouring gap, until none is (or the anchors
+/// reach [`MAX_ANCHORS`]).
+///
+/// The PCBC gives every segment one unit of parameter (eq. 6–11), so a segment's end
+/// tangents are about the mean of its neighbours' chords: a short segment beside one six
+/// times longer gets tangent handles longer than its own chord, and folds. The refinement
+/// halves gaps only around violations, so after a few rounds such jumps appear where a
+/// refined stretch meets an unrefined one (a curve through a diagonal gap of the bundled
+/// maze reached |κ| = 3·10¹⁰ 1/m with gaps of 3.2 cm beside 19.9 cm). Each round of
+/// splitting halves the worst ratio, so a jump of ratio q costs about log₂ q anchors.
+fn grade(anchors: &mut Vec<Anchor>, waypoints: &[Point2<f64>]) {
+    // A gap this short in t is not split further (the polyline may double back on itself).
+    const FINEST_T: f64 = FINEST_STEP / 64.0;
+    for _ in 0..64 {
+        let gaps: Vec<f64> = anchors
+            .windows(2)
+            .map(|w| (w[1].p - w[0].p).norm())
+            .collect();
+        let split = |i: usize| {
+            let left = if i > 0 { gaps[i - 1] } else { f64::INFINITY };
+            let right = gaps.get(i + 1).copied().unwrap_or(f64::INFINITY);
+            gaps[i] > MAX_GAP_RATIO * left.min(right) && anchors[i + 1].t - anchors[i].t > FINEST_T
+        };
+        let splits = (0..gaps.len()).filter(|&i| split(i)).count();
+        if splits == 0 || anchors.len() + splits > MAX_ANCHORS {
+            return;
+        }
+        let mut graded = Vec::with_capacity(anchors.len() + splits);
+        for i in 0..gaps.len() {
+            graded.push(anchors[i]);
+            if split(i) {
+                let t = 0.5 * (anchors[i].t + anchors[i + 1].t);
+                graded.push(Anchor {
+                    t,
+                    p: polyline_at(waypoints, t),
+                });
+            }
+        }
+        graded.push(anchors[gaps.len()]);
+        *anchors = graded;
+    }
 }
 
 /// The reproduce anchors (eq. 17–20) of a curve through `waypoints`, each with its
@@ -1045,6 +1100,63 @@ fn spline_knots(spline: &Spline, accuracy: f64) -> Result<Vec<f64>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `grade` leaves no gap more than 2.5 times a neighbour's, every new anchor on the polyline
+    /// between its neighbours in t, the old anchors kept, and costs about log₂ of the jump:
+    /// a refined stretch (gaps of 1/32 of a leg) beside unrefined legs of a bent polyline.
+    #[test]
+    fn grading_bounds_the_ratio_of_neighbouring_gaps() {
+        let waypoints: Vec<Point2<f64>> = (0..=12)
+            .map(|i| {
+                Point2::new(
+                    0.2 * f64::from(i),
+                    if i > 6 { 0.1 * f64::from(i - 6) } else { 0.0 },
+                )
+            })
+            .collect();
+        let mut t: Vec<f64> = (0..=4).map(f64::from).collect();
+        t.extend((1..=64).map(|k| 4.0 + f64::from(k) / 32.0));
+        t.extend((7..=12).map(f64::from));
+        let before: Vec<Anchor> = t
+            .iter()
+            .map(|&t| Anchor {
+                t,
+                p: polyline_at(&waypoints, t),
+            })
+            .collect();
+        let mut anchors = before.clone();
+        grade(&mut anchors, &waypoints);
+        let gaps: Vec<f64> = anchors
+            .windows(2)
+            .map(|w| (w[1].p - w[0].p).norm())
+            .collect();
+        for w in gaps.windows(2) {
+            assert!(w[0] <= 2.5 * w[1] && w[1] <= 2.5 * w[0], "{w:?}");
+        }
+        assert!(anchors.windows(2).all(|w| w[0].t < w[1].t));
+        for a in &anchors {
+            assert!((a.p - polyline_at(&waypoints, a.t)).norm() == 0.0);
+        }
+        assert!(
+            before
+                .iter()
+                .all(|b| anchors.iter().any(|a| a.t == b.t && a.p == b.p))
+        );
+        // Jumps of 32 and 35.8 on the two sides of the stretch: 4 halvings of the leg beside
+        // each, one anchor each (1/2, 1/4, 1/8, 1/16 of the leg: 2 and 2.24 times the
+        // stretch's gap), and the stretch itself untouched.
+        assert_eq!(anchors.len(), before.len() + 8);
+        // Even gaps are left as they are.
+        let mut even: Vec<Anchor> = (0..=12)
+            .map(|i| Anchor {
+                t: f64::from(i),
+                p: waypoints[i as usize],
+            })
+            .collect();
+        let copy = even.clone();
+        grade(&mut even, &waypoints);
+        assert_eq!(even.len(), copy.len());
+    }
 
     /// `blocked_sides` (rows and column ranges) equals the cell-by-cell scan it replaced
     /// (the oracle below, over the same `window`) on random maps, points (inside, near and outside the map, on cell
