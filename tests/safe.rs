@@ -1,7 +1,8 @@
 //! Issue 3's acceptance test: on the bundled maze, every MovingAI map and the ROS map, for
 //! random start and goal poses, the `safe` method is certified collision-free whenever the
 //! lattice path exists. The same queries measure how often the other methods collide and the
-//! curvature cost of `safe` against the paper's `reproduce`.
+//! curvature cost of `safe` against the paper's `reproduce`, and check issue 14's target for
+//! the default options: no safe plan with max |κ| above 4/r.
 //!
 //! Start and goal poses are drawn where the robot disk clears the obstacles by the safety
 //! margin δ = r/4 (the guarantee's precondition: a pose at exactly distance r whose heading
@@ -32,6 +33,9 @@ struct Tally {
     median_ratio: f64,
     failures: Vec<String>,
     failures_no_slack: Vec<String>,
+    /// Safe plans with slack whose exact max |κ| exceeds 4/r (issue 14's target for the
+    /// defaults).
+    sharp: Vec<String>,
 }
 
 /// Polyline slack (m) below which a passage counts as exactly as wide as the robot.
@@ -100,6 +104,16 @@ fn run(name: &str, grid: OccupancyGrid, queries: usize, seed: u64) -> Tally {
                 safe.clearance.min_distance, safe.safe
             ));
         }
+        // Issue 14: with the defaults no safe plan turns tighter than 4/r anywhere, where the
+        // polyline has slack (as for the certificate: through a passage exactly as wide as
+        // the robot the dense fallback follows the lattice's staircase, uncertified).
+        let within = safe.max_abs_curvature <= 4.0 / r; // false for NaN too
+        if !within && slack >= SLACK {
+            t.sharp.push(format!(
+                "{start:?} → {goal:?}: max |κ| {} 1/m, {:?}",
+                safe.max_abs_curvature, safe.safe
+            ));
+        }
         // the guarantee: the curve joins the exact poses
         assert_eq!(safe.spline.start(), start.position);
         assert_eq!(safe.spline.end(), goal.position);
@@ -140,6 +154,9 @@ fn run(name: &str, grid: OccupancyGrid, queries: usize, seed: u64) -> Tally {
     for f in &t.failures {
         eprintln!("  not certified: {f}");
     }
+    for f in &t.sharp {
+        eprintln!("  above 4/r: {f}");
+    }
     t
 }
 
@@ -167,6 +184,7 @@ struct Documented {
 fn assert_all_certified(t: &Tally, want: Documented) {
     assert!(t.lattice_paths > 0);
     assert!(t.failures.is_empty(), "{:#?}", t.failures);
+    assert!(t.sharp.is_empty(), "{:#?}", t.sharp);
     if queries() != 60 {
         return;
     }
