@@ -261,24 +261,14 @@ pub(super) fn faster_to_turn(
         .with_start_speed(0.0)
         .with_end_speed(profile.max_speed());
     let segs = curve.segments();
-    let total: f64 = segs.iter().map(|b| b.control_polygon_length()).sum();
-    let span = (2.0 * spacing).min(total / 2.0);
+    let span = end_span(segs, spacing);
     let mut turn = [false; 2];
     for (k, at) in [End::Start, End::Goal].into_iter().enumerate() {
         // The stretch from the end inwards (a goal stretch driven backwards: from rest to
         // speed it takes as long): the end's segments up to `span` of their control polygons
         // (at least as long as the curve), sampled on their own.
         let mut pts = path.to_vec();
-        let mut taken = 0.0;
-        let count = segs
-            .iter()
-            .take_while(|b| {
-                let more = taken < span;
-                taken += b.control_polygon_length();
-                more
-            })
-            .count()
-            .max(1);
+        let count = end_count(segs.iter(), span);
         let part: Vec<CubicBezier> = match at {
             End::Start => segs[..count].to_vec(),
             End::Goal => {
@@ -365,31 +355,41 @@ fn least_time(length: f64, profile: &ProfileOptions) -> f64 {
     }
 }
 
-/// The exact largest |κ| (1/m) of the segments of `curve` at its start and at its goal that
-/// [`faster_to_turn`] judges an end by: those within `2 × spacing` of control polygon from
-/// the end (at most half the curve's, at least one segment).
+/// The length of control polygon from an end that [`faster_to_turn`] judges the end by:
+/// `2 × spacing`, at most half the curve's.
+fn end_span(segs: &[CubicBezier], spacing: f64) -> f64 {
+    let total: f64 = segs.iter().map(|b| b.control_polygon_length()).sum();
+    (2.0 * spacing).min(total / 2.0)
+}
+
+/// How many of the segments `end` (from one end of a curve inwards) start within `span` of
+/// control polygon from that end: at least one.
+fn end_count<'a>(end: impl Iterator<Item = &'a CubicBezier>, span: f64) -> usize {
+    let mut taken = 0.0;
+    end.take_while(|b| {
+        let more = taken < span;
+        taken += b.control_polygon_length();
+        more
+    })
+    .count()
+    .max(1)
+}
+
+/// The exact largest |κ| (1/m) of `curve` near its start and near its goal: over the
+/// segments within [`end_span`] of each end ([`end_count`], counted from that end).
 fn end_peaks(curve: &Spline, spacing: f64) -> [f64; 2] {
     let segs = curve.segments();
-    let total: f64 = segs.iter().map(|b| b.control_polygon_length()).sum();
-    let span = (2.0 * spacing).min(total / 2.0);
-    let peak = |end: &mut dyn Iterator<Item = &CubicBezier>| {
-        let (mut taken, mut peak) = (0.0, 0.0f64);
-        for (i, b) in end.enumerate() {
-            if i > 0 && taken >= span {
-                break;
-            }
-            taken += b.control_polygon_length();
-            let value = b.max_abs_curvature().value;
-            // NaN (never from the exact maximum) counts as unbounded.
-            peak = if value.is_nan() {
-                f64::INFINITY
-            } else {
-                peak.max(value)
-            };
-        }
-        peak
+    let span = end_span(segs, spacing);
+    let peak = |part: &[CubicBezier]| {
+        part.iter()
+            .map(|b| b.max_abs_curvature().value)
+            .fold(0.0, f64::max)
     };
-    [peak(&mut segs.iter()), peak(&mut segs.iter().rev())]
+    let (first, last) = (
+        end_count(segs.iter(), span),
+        end_count(segs.iter().rev(), span),
+    );
+    [peak(&segs[..first]), peak(&segs[segs.len() - last..])]
 }
 
 /// Builds the curve along `path` for the requested headings, its ends decided by the

@@ -995,27 +995,23 @@ fn grade(anchors: &mut Vec<Anchor>, waypoints: &[Point2<f64>]) {
             .windows(2)
             .map(|w| (w[1].p - w[0].p).norm())
             .collect();
-        let split = |i: usize| {
+        let mut graded = Vec::with_capacity(anchors.len());
+        for (i, w) in anchors.windows(2).enumerate() {
+            graded.push(w[0]);
             let left = if i > 0 { gaps[i - 1] } else { f64::INFINITY };
             let right = gaps.get(i + 1).copied().unwrap_or(f64::INFINITY);
-            gaps[i] > MAX_GAP_RATIO * left.min(right) && anchors[i + 1].t - anchors[i].t > FINEST_T
-        };
-        let splits = (0..gaps.len()).filter(|&i| split(i)).count();
-        if splits == 0 || anchors.len() + splits > MAX_ANCHORS {
-            return;
-        }
-        let mut graded = Vec::with_capacity(anchors.len() + splits);
-        for i in 0..gaps.len() {
-            graded.push(anchors[i]);
-            if split(i) {
-                let t = 0.5 * (anchors[i].t + anchors[i + 1].t);
+            if gaps[i] > MAX_GAP_RATIO * left.min(right) && w[1].t - w[0].t > FINEST_T {
+                let t = 0.5 * (w[0].t + w[1].t);
                 graded.push(Anchor {
                     t,
                     p: polyline_at(waypoints, t),
                 });
             }
         }
-        graded.push(anchors[gaps.len()]);
+        graded.extend(anchors.last().copied());
+        if graded.len() == anchors.len() || graded.len() > MAX_ANCHORS {
+            return;
+        }
         *anchors = graded;
     }
 }
