@@ -12,7 +12,7 @@
 use nalgebra::Vector2;
 
 use super::bezier::CubicBezier;
-use super::quadrature::{gauss_length, short_length_at};
+use super::quadrature::{GAUSS8_REL_ERROR, gauss_length, gauss_length_is_proven, short_length_at};
 use super::spline::Spline;
 use crate::error::{Error, Result, finite};
 
@@ -99,13 +99,23 @@ fn intervals(
     scratch: &mut Vec<(f64, f64)>,
     mut visit: impl FnMut(f64, f64),
 ) {
+    let c = (seg.deriv2(1.0) - seg.deriv2(0.0)) * 0.5;
     for i in 0..MIN_INTERVALS {
         let (a, b) = (
             i as f64 / MIN_INTERVALS as f64,
             (i + 1) as f64 / MIN_INTERVALS as f64,
         );
+        let whole = gauss_length(seg, a, b);
+        // Where the rule's a-priori bound already meets the tolerance, the interval is one
+        // entry: no estimate by halves needed (most intervals of a smooth curve).
+        if gauss_length_is_proven(seg, c, a, b)
+            && GAUSS8_REL_ERROR * whole <= tol.max(ROUNDING_FLOOR * whole)
+        {
+            visit(b, whole);
+            continue;
+        }
         scratch.clear();
-        adapt(seg, a, b, gauss_length(seg, a, b), tol, 0, scratch);
+        adapt(seg, a, b, whole, tol, 0, scratch);
         for &(ue, l) in scratch.iter() {
             visit(ue, l);
         }
@@ -211,23 +221,23 @@ impl ArcLengthTable {
         let s = self.clamp(s);
         let (seg, k) = self.search(s);
         match self.step_over_joint(seg, k) {
-            Some((seg, k)) => (seg, self.walk(seg, s, Mark::entry(self, seg, k)).0),
+            Some((seg, k)) => {
+                let interval = [self.u[k], self.u[k + 1], self.s[k], self.s[k + 1]];
+                let mut m = Marcher::new(self);
+                m.enter(seg, interval[0], Some(interval[2]));
+                (seg, m.solve_in(interval, s))
+            }
             None => (seg, 1.0),
         }
     }
 
     /// A locator for arc lengths in increasing order: [`ArcLengthTable::locate`]'s answers
-    /// (the same interval, a parameter as exact), found by walking the table forward instead
-    /// of searching it, and measuring arc length from the latest point the walk measured
-    /// rather than from the table entry (eq. 15–16). This is how a path is sampled every
-    /// centimetre.
+    /// (the same segment, a parameter as exact), found by marching along the curve from the
+    /// latest point instead of searching the table (eq. 15–16). This is how a path is sampled
+    /// every centimetre.
     pub fn walker(&self) -> ArcLengthWalker<'_> {
         ArcLengthWalker {
-            table: self,
-            seg: 0,
-            k: 0,
-            last: None,
-            mark: None,
+            marcher: Marcher::new(self),
         }
     }
 
@@ -276,192 +286,256 @@ pub(crate) type Derivatives = (Vector2<f64>, Vector2<f64>);
 /// [`ArcLengthTable::walker`].
 #[derive(Debug, Clone)]
 pub struct ArcLengthWalker<'a> {
-    table: &'a ArcLengthTable,
-    /// The segment and table entry of the latest point's interval.
-    seg: usize,
-    k: usize,
-    /// The latest arc length asked for (clamped).
-    last: Option<f64>,
-    /// The latest point of the walk whose arc length was measured, in interval `k`.
-    mark: Option<Mark>,
-}
-
-/// A point of a walk with a known arc length: where the next measurement starts.
-#[derive(Debug, Clone, Copy)]
-struct Mark {
-    /// The table interval (its first entry) the point lies in.
-    k: usize,
-    u: f64,
-    /// The arc length from the curve's start to `u`: the table entry's plus the lengths
-    /// measured since.
-    s: f64,
-    /// B′(u), B″(u), |B′(u)|.
-    d1: Vector2<f64>,
-    d2: Vector2<f64>,
-    speed: f64,
-    /// The error bound accumulated in `s` since the table entry by the short rules.
-    err: f64,
-    /// The interval's bound on |s″(u)| = |B′·B″|/|B′| ≤ |B″|: B″ is linear in u, so its
-    /// largest norm on the interval is at an end.
-    bend: f64,
-    /// ½B‴ of the segment (B″ is linear: (B″(1) − B″(0))/2).
-    c: Vector2<f64>,
-}
-
-impl Mark {
-    /// Entry `k` of segment `seg`'s table, as the start of a walk through its interval.
-    fn entry(t: &ArcLengthTable, seg: usize, k: usize) -> Mark {
-        let b = &t.segments[seg];
-        let u = t.u[k];
-        let (d1, d2) = (b.deriv(u), b.deriv2(u));
-        Mark {
-            k,
-            u,
-            s: t.s[k],
-            d1,
-            d2,
-            speed: d1.norm(),
-            err: 0.0,
-            bend: d2.norm().max(b.deriv2(t.u[k + 1]).norm()),
-            c: (b.deriv2(1.0) - b.deriv2(0.0)) * 0.5,
-        }
-    }
-}
-
-impl Mark {
-    /// B′ and B″ at parameter `mark.u + t`, from the mark's: B′ is quadratic and B″ linear,
-    /// so B′(u + t) = B′ + (B″ + ½B‴ t) t and B″(u + t) = B″ + B‴ t (exact up to rounding).
-    fn derivatives_at(&self, t: f64) -> Derivatives {
-        let c = self.c;
-        (self.d1 + (self.d2 + c * t) * t, self.d2 + c * (2.0 * t))
-    }
+    marcher: Marcher<'a>,
 }
 
 impl ArcLengthWalker<'_> {
-    /// The point at arc length `s`, as [`ArcLengthTable::locate`] finds it (the same interval
-    /// of the table, and a parameter whose arc length is within the table's accuracy of `s`).
+    /// The point at arc length `s`, as [`ArcLengthTable::locate`] finds it (the same segment,
+    /// and a parameter whose arc length is within the table's accuracy of `s`).
     ///
     /// # Performance
-    /// O(1) table steps per call when consecutive calls are a few table intervals apart or
-    /// less (as the plan's 1 cm samples are), a binary search otherwise or when `s` decreases.
-    /// The Newton solve starts from u + δ/v − v′δ²/(2v³), the Taylor expansion of u(s) at the
+    /// O(1) per call when consecutive calls are close (as the plan's 1 cm samples are): the
+    /// Newton solve starts from u + δ/v − v′δ²/(2v³), the Taylor expansion of u(s) at the
     /// latest measured point (v = |B′(u)|, v′ = B′·B″/v, δ the arc-length step), and measures
-    /// arc length from that point: over an interval that short a 4- or 5-point Gauss rule
-    /// with a proven error bound usually replaces the 8-point rule over the interval from the
-    /// table entry. The bounds of the short rules are summed per table interval and kept
-    /// within half the residual tolerance, so the measured arc lengths stay as exact as
-    /// `locate`'s.
+    /// arc length from that point by a 4- or 5-point Gauss rule with a proven error bound; the
+    /// bounds are summed per segment and kept within half the residual tolerance, so the
+    /// measured arc lengths stay as exact as `locate`'s. Far steps, steps back past the
+    /// segment's start and near-cusps cost what `locate` costs.
     pub fn locate(&mut self, s: f64) -> (usize, f64) {
-        let (seg, u, _) = self.locate_with_derivatives(s);
+        let (seg, u, _) = self.marcher.locate(s);
         (seg, u)
-    }
-
-    /// [`ArcLengthWalker::locate`], with B′ and B″ at the point where the walk has them (from
-    /// the Taylor expansion of the point it measured, exact for the cubic up to rounding).
-    pub(crate) fn locate_with_derivatives(&mut self, s: f64) -> (usize, f64, Option<Derivatives>) {
-        let t = self.table;
-        let s = t.clamp(s);
-        let last = t.s.len() - 2;
-        if self.last.is_some_and(|ps| s < ps) {
-            // Backwards: start again from the search's interval.
-            self.mark = None;
-            (self.seg, self.k) = t.search(s);
-        }
-        self.last = Some(s);
-        // The last entry k ≤ len − 2 with s[k] ≤ s, as locate's search finds it: a few steps
-        // forward (the next point is usually in the same interval or the next), then the
-        // search itself, so sparse queries cost what locate's do.
-        let mut steps = 0;
-        while self.k < last && t.s[self.k + 1] <= s {
-            if steps == 4 {
-                (self.seg, self.k) = t.search(s);
-                break;
-            }
-            self.k += 1;
-            steps += 1;
-        }
-        while t.offsets[self.seg + 1] <= self.k {
-            self.seg += 1;
-        }
-        let Some((seg, k)) = t.step_over_joint(self.seg, self.k) else {
-            return (self.seg, 1.0, None);
-        };
-        let mark = match self.mark {
-            Some(m) if m.k == k => m,
-            _ => Mark::entry(t, seg, k),
-        };
-        let (u, mark, derivatives) = t.walk(seg, s, mark);
-        self.mark = Some(mark);
-        (seg, u, derivatives)
     }
 }
 
-impl ArcLengthTable {
-    /// Solves `s(u) = s` in interval `mark.k` of segment `seg` (eq. 16) by safeguarded Newton
-    /// steps, measuring arc length from `mark` (a point of the interval with a known arc
-    /// length) by [`short_length_at`]; returns the solution, the latest measured point and, where
-    /// it has them, B′ and B″ at the solution.
-    /// The first guess is the Taylor step from `mark`, or the interval's linear
-    /// interpolation where that falls outside the interval.
-    fn walk(&self, seg: usize, s: f64, mut mark: Mark) -> (f64, Mark, Option<Derivatives>) {
-        let k = mark.k;
-        let (u0, u1, s0, s1) = (self.u[k], self.u[k + 1], self.s[k], self.s[k + 1]);
-        if s1 <= s0 || s <= s0 {
-            return (u0, mark, None);
+/// Locates arc lengths in increasing order segment by segment: the plan's samples and
+/// [`ArcLengthWalker`] (eq. 16). Each point from the latest measured one by the Taylor step
+/// of u(s), the arc length to it measured by a short Gauss rule with a proven error bound,
+/// then one Newton step whose residual is bounded by its Taylor remainder. The arc length is
+/// measured from the segment's start in the table, not from every table entry (an earlier
+/// walker did: the entries between are not needed for 1 cm steps, and setting up each of
+/// them cost more than the steps through it). Anything the short steps cannot do (a
+/// near-cusp, a long step, a step back past the segment's start) falls back to
+/// [`ArcLengthTable::locate`], and a step without a bound to the table's arc length there.
+///
+/// Each point's arc length is within a tenth of the table's accuracy of the asked one, as
+/// measured from the segment's start: the short rules' bounds, summed over the segment, are
+/// kept within half of that, and the Newton step's remainder within it.
+#[derive(Debug, Clone)]
+pub(crate) struct Marcher<'a> {
+    table: &'a ArcLengthTable,
+    seg: usize,
+    /// The segment's B(u) = p₀ + p₁u + p₂u² + p₃u³ and B′(u) = a₀ + a₁u + a₂u² (so
+    /// B″ = a₁ + 2a₂u and ½B‴ = a₂).
+    p: [Vector2<f64>; 4],
+    a: [Vector2<f64>; 3],
+    /// The arc length at the segment's end.
+    end: f64,
+    /// The latest measured point: its parameter, arc length, B′, B″, |B′|.
+    u: f64,
+    s: f64,
+    d1: Vector2<f64>,
+    d2: Vector2<f64>,
+    speed: f64,
+    /// The error bound accumulated in `s` since the segment's start (or the latest table
+    /// arc length) by the short rules.
+    err: f64,
+    tol: f64,
+}
+
+/// The most Taylor steps [`Marcher::locate`] takes towards one arc length before it asks the
+/// table (one, and its Newton step, is the rule on a smooth curve).
+const MARCH_STEPS: usize = 4;
+
+impl<'a> Marcher<'a> {
+    /// A marcher from the start of `table`'s curve.
+    pub(crate) fn new(table: &'a ArcLengthTable) -> Self {
+        let mut m = Marcher {
+            table,
+            seg: 0,
+            p: [Vector2::zeros(); 4],
+            a: [Vector2::zeros(); 3],
+            end: 0.0,
+            u: 0.0,
+            s: 0.0,
+            d1: Vector2::zeros(),
+            d2: Vector2::zeros(),
+            speed: 0.0,
+            err: 0.0,
+            tol: table.accuracy * 0.1,
+        };
+        m.enter(0, 0.0, None);
+        m
+    }
+
+    /// Starts measuring in segment `seg` at parameter `u`, whose arc length is `s` (the
+    /// table's segment start for u = 0), or the table's `length_at` where `s` is `None`.
+    fn enter(&mut self, seg: usize, u: f64, s: Option<f64>) {
+        let t = self.table;
+        let [p0, p1, p2, p3] = t.segments[seg].points.map(|p| p.coords);
+        let (e0, e1, e2) = (p1 - p0, p2 - p1, p3 - p2);
+        self.a = [e0 * 3.0, (e1 - e0) * 6.0, (e0 - e1 * 2.0 + e2) * 3.0];
+        let [a0, a1, a2] = self.a;
+        self.p = [p0, a0, a1 * 0.5, a2 * (1.0 / 3.0)];
+        self.seg = seg;
+        self.end = t.segment_start(seg + 1).unwrap_or(t.total_length());
+        self.u = u;
+        self.s = s.unwrap_or_else(|| t.length_at(seg, u).unwrap_or(0.0));
+        self.d1 = self.deriv(u);
+        self.d2 = self.deriv2(u);
+        self.speed = self.d1.norm();
+        self.err = 0.0;
+    }
+
+    #[inline]
+    fn deriv(&self, u: f64) -> Vector2<f64> {
+        let [a0, a1, a2] = self.a;
+        a0 + (a1 + a2 * u) * u
+    }
+
+    #[inline]
+    fn deriv2(&self, u: f64) -> Vector2<f64> {
+        let [_, a1, a2] = self.a;
+        a1 + a2 * (2.0 * u)
+    }
+
+    /// The point B(u) of the current segment (power form: within rounding of the Bernstein
+    /// form of [`CubicBezier::eval`]).
+    #[inline]
+    pub(crate) fn point(&self, u: f64) -> Vector2<f64> {
+        let [p0, p1, p2, p3] = self.p;
+        p0 + (p1 + (p2 + p3 * u) * u) * u
+    }
+
+    /// The point at arc length `s` (clamped to the curve), with B′ and B″ there: as
+    /// [`ArcLengthTable::locate`] finds it, to the same accuracy. Arc lengths are expected in
+    /// increasing order; one below the current segment's start asks the table.
+    #[inline]
+    pub(crate) fn locate(&mut self, s: f64) -> (usize, f64, Derivatives) {
+        let t = self.table;
+        let s = t.clamp(s);
+        let last = t.segments.len() - 1;
+        if s < t.s[t.offsets[self.seg]] {
+            return self.ask_table(s);
         }
-        if s >= s1 {
-            return (u1, mark, None);
+        while self.seg < last && s >= self.end {
+            self.enter(self.seg + 1, 0.0, Some(self.end));
         }
-        let b = &self.segments[seg];
-        let tol = self.accuracy * 0.1;
-        // The short rules' bounds may use half the residual tolerance per table interval.
+        let tol = self.tol;
+        if s >= self.end - tol {
+            return (self.seg, 1.0, (self.deriv(1.0), self.deriv2(1.0)));
+        }
         let budget = 0.5 * tol;
-        let (bend, c) = (mark.bend, mark.c);
+        let c = self.a[2];
+        let b = &t.segments[self.seg];
+        for _ in 0..MARCH_STEPS {
+            let f = self.s - s;
+            if f.abs() <= tol {
+                return (self.seg, self.u, (self.d1, self.d2));
+            }
+            // The Taylor step of u(s) from the measured point: u − f/v − v′f²/(2v³), with
+            // v′ = B′·B″/v. Near a cusp (v → 0) it is useless. NaN fails the test.
+            let inv = 1.0 / self.speed;
+            let (step, curl) = (-f * inv, self.d1.dot(&self.d2) * inv * inv);
+            let u = self.u + step - 0.5 * curl * step * step;
+            if !((curl * step).abs() < 0.5 && (0.0..=1.0).contains(&u)) {
+                break;
+            }
+            let m = 0.5 * (self.u + u);
+            let (l, bound) = short_length_at(b, c, self.u, u, self.deriv(m), self.deriv2(m));
+            match bound {
+                Some(rel) if self.err + rel * l.abs() <= budget => {
+                    self.err += rel * l.abs();
+                    self.s += l;
+                }
+                // A step without a bound (a sharp bend near, or a long step), or past the
+                // budget: the table's arc length there, and the bounds start again.
+                _ => {
+                    self.s = t.length_at(self.seg, u).unwrap_or(self.s + l);
+                    self.err = 0.0;
+                }
+            }
+            self.u = u;
+            self.d1 = self.deriv(u);
+            self.d2 = self.deriv2(u);
+            self.speed = self.d1.norm();
+            let f = self.s - s;
+            if f.abs() <= tol {
+                return (self.seg, u, (self.d1, self.d2));
+            }
+            // Newton: the step leaves a residual of ½ s″(ξ) du², |s″| ≤ |B″|, and B″ is
+            // linear, so its largest norm between u and the step's end is at one of them
+            // (compared squared: ½ |B″| du² ≤ tol ⟺ |B″|² du⁴ ≤ 4 tol²).
+            let du = f / self.speed;
+            let newton = u - du;
+            if self.speed > 0.0 && (0.0..=1.0).contains(&newton) {
+                let d2 = self.deriv2(newton);
+                let bend = self.d2.norm_squared().max(d2.norm_squared());
+                let du2 = du * du;
+                if bend * du2 * du2 <= 4.0 * tol * tol {
+                    return (self.seg, newton, (self.deriv(newton), d2));
+                }
+            }
+        }
+        self.ask_table(s)
+    }
+
+    /// Solves `s(u) = s` in the table interval `[u0, u1, s0, s1]` (its parameters and arc
+    /// lengths) of the current segment, from the measured point (inside it) by safeguarded
+    /// Newton steps (eq. 16): the Taylor step first, or the interval's linear interpolation
+    /// where that falls outside it; each step's arc length by the short rules' bounded sums
+    /// (the 8-point rule on the interval where a bound fails), bisection where Newton leaves
+    /// the bracket. An arc length within the tolerance of an entry is the entry (Newton's
+    /// steps from inside can overshoot it by rounding, and bisecting towards it took more
+    /// than the 20 steps).
+    fn solve_in(&mut self, [u0, u1, s0, s1]: [f64; 4], s: f64) -> f64 {
+        let tol = self.tol;
+        if s1 <= s0 || s <= s0 + tol {
+            return u0;
+        }
+        if s >= s1 - tol {
+            return u1;
+        }
+        let b = &self.table.segments[self.seg];
+        let budget = 0.5 * tol;
+        let c = self.a[2];
+        // |s″(u)| = |B′·B″|/|B′| ≤ |B″|, largest at an end of the interval (B″ is linear).
+        let bend = self.deriv2(u0).norm().max(self.deriv2(u1).norm());
         let (mut lo, mut hi) = (u0, u1);
-        let v = mark.speed;
-        let (step, curl) = ((s - mark.s) / v, mark.d1.dot(&mark.d2) / (v * v));
-        // Near a cusp (v → 0) the expansion is useless: the linear interpolation of the
-        // interval there, as locate does. NaN fails the tests.
-        let mut u = mark.u + step - 0.5 * curl * step * step;
+        let v = self.speed;
+        let (step, curl) = ((s - self.s) / v, self.d1.dot(&self.d2) / (v * v));
+        // Near a cusp (v → 0) the expansion is useless. NaN fails the tests.
+        let mut u = self.u + step - 0.5 * curl * step * step;
         if !((curl * step).abs() < 0.5 && u > u0 && u < u1) {
             u = u0 + (s - s0) / (s1 - s0) * (u1 - u0);
         }
         for _ in 0..20 {
-            let h = 0.5 * (u - mark.u);
-            let (d1m, d2m) = mark.derivatives_at(h);
-            let (mut l, bound) = short_length_at(b, c, mark.u, u, d1m, d2m);
-            let mut err = mark.err;
+            let m = 0.5 * (self.u + u);
+            let (mut l, bound) = short_length_at(b, c, self.u, u, self.deriv(m), self.deriv2(m));
             match bound {
-                Some(rel) if err + rel * l.abs() <= budget => err += rel * l.abs(),
-                Some(_) => l = gauss_length(b, mark.u, u),
+                Some(rel) if self.err + rel * l.abs() <= budget => self.err += rel * l.abs(),
+                Some(_) => l = gauss_length(b, self.u, u),
                 None => {}
             }
-            let (d1, d2) = mark.derivatives_at(2.0 * h);
-            let speed = d1.norm();
-            mark = Mark {
-                u,
-                s: mark.s + l,
-                d1,
-                d2,
-                speed,
-                err,
-                ..mark
-            };
-            let f = mark.s - s;
+            self.u = u;
+            self.s += l;
+            self.d1 = self.deriv(u);
+            self.d2 = self.deriv2(u);
+            self.speed = self.d1.norm();
+            let f = self.s - s;
             if f.abs() <= tol {
-                return (u, mark, Some((mark.d1, mark.d2)));
+                return u;
             }
             if f > 0.0 {
                 hi = u;
             } else {
                 lo = u;
             }
-            let du = f / speed;
+            let du = f / self.speed;
             let newton = u - du;
-            if speed > 0.0 && newton > lo && newton < hi {
+            if self.speed > 0.0 && newton > lo && newton < hi {
                 // Taylor: the step leaves a residual of ½ s″(ξ) du², at most ½ |B″| du².
                 if 0.5 * bend * du * du <= tol {
-                    return (newton, mark, Some(mark.derivatives_at(-du)));
+                    return newton;
                 }
                 u = newton;
             } else {
@@ -471,7 +545,14 @@ impl ArcLengthTable {
                 break;
             }
         }
-        (u, mark, None)
+        u
+    }
+
+    /// The table's answer for `s`, and the march goes on from there.
+    fn ask_table(&mut self, s: f64) -> (usize, f64, Derivatives) {
+        let (seg, u) = self.table.locate(s);
+        self.enter(seg, u, None);
+        (seg, u, (self.d1, self.d2))
     }
 }
 
@@ -527,12 +608,14 @@ mod tests {
     proptest::proptest! {
         #![proptest_config(proptest::prelude::ProptestConfig::with_cases(300))]
 
-        /// The walker finds locate's interval, and a point as exact, for arc lengths in
-        /// increasing order: random steps (many per table interval, as the plan's 1 cm
-        /// samples, where its short rules measure), repeats, every joint, the ends, past the
-        /// end, and a step back; at accuracies from 10⁻⁶ to 10⁻¹².
+        /// The walker finds locate's interval, and the walker and the marcher a point as exact
+        /// (oracle: the table's `length_at` within the accuracy; the marcher with B′ and B″ of
+        /// the segment there), for arc lengths in increasing order: random steps (many per
+        /// table interval, as the plan's 1 cm samples, where the short rules measure),
+        /// repeats, every joint and a hair before it, the ends, past the end, and a step back;
+        /// at accuracies from 10⁻⁶ to 10⁻¹², near-cusps among the curves.
         #[test]
-        fn walker_agrees_with_locate(
+        fn walker_and_marcher_agree_with_locate(
             pts in proptest::collection::vec((-5.0..5.0f64, -5.0..5.0f64), 3..7),
             headings in (-3.0..3.0f64, -3.0..3.0f64),
             // Mostly short steps, some over several table intervals.
@@ -552,22 +635,29 @@ mod tests {
                 .iter()
                 .scan(0.0, |s, &d| { *s += d * total / 20.0; Some(*s) })
                 .collect();
-            queries.extend((0..=spline.len()).filter_map(|i| t.segment_start(i)));
+            for i in 0..=spline.len() {
+                let joint = t.segment_start(i).unwrap();
+                queries.extend([joint, joint.next_down(), joint - accuracy * 0.05]);
+            }
             queries.sort_by(f64::total_cmp);
-            queries.push(total);
-            queries.push(total * 1.5);
-            queries.push(total * back);
-            queries.push(total);
-            let mut w = t.walker();
+            queries.extend([total, total * 1.5, total * back, total]);
+            let (mut w, mut m) = (t.walker(), Marcher::new(&t));
             for &s in &queries {
-                let (seg, u) = w.locate(s);
+                let sc = s.clamp(0.0, total);
                 let (want_seg, want_u) = t.locate(s);
-                proptest::prop_assert_eq!(seg, want_seg, "s = {}", s);
-                let sc = s.min(total);
-                let back = t.length_at(seg, u).unwrap();
-                proptest::prop_assert!((back - sc).abs() <= accuracy, "s = {}: {} at u = {} vs {}", s, back, u, want_u);
                 let want = t.length_at(want_seg, want_u).unwrap();
                 proptest::prop_assert!((want - sc).abs() <= accuracy, "locate, s = {}: {}", s, want);
+                let (seg, u) = w.locate(s);
+                proptest::prop_assert_eq!(seg, want_seg, "s = {}", s);
+                let got = t.length_at(seg, u).unwrap();
+                proptest::prop_assert!((got - sc).abs() <= accuracy, "walker, s = {}: {} at u = {} vs {}", s, got, u, want_u);
+                let (seg, u, (d1, d2)) = m.locate(s);
+                let b = &spline.segments()[seg];
+                let got = t.length_at(seg, u).unwrap();
+                proptest::prop_assert!((got - sc).abs() <= accuracy, "marcher, s = {}: {} at u = {}", s, got, u);
+                for (x, y) in [(d1, b.deriv(u)), (d2, b.deriv2(u))] {
+                    proptest::prop_assert!((x - y).norm() <= 1e-12 * (1.0 + y.norm()), "s = {}: {} vs {}", s, x, y);
+                }
             }
         }
     }

@@ -96,6 +96,56 @@ const GAUSS5: ShortRule = ShortRule {
     rel_error: 3.7e-13,
 };
 
+/// |B′(m + t)|² = q(t) about a point m, as the sizes of its coefficients: B′(m + t) =
+/// d1 + d2 t + c t² exactly (B′ is quadratic), so q(t) = |d1|² + 2 d1·d2 t +
+/// (|d2|² + 2 d1·c) t² + 2 d2·c t³ + |c|² t⁴.
+struct Quartic {
+    q0: f64,
+    /// |q₁| … |q₄|.
+    q: [f64; 4],
+}
+
+impl Quartic {
+    #[inline]
+    fn new(d1: Vector2<f64>, d2: Vector2<f64>, c: Vector2<f64>) -> Self {
+        Quartic {
+            q0: d1.norm_squared(),
+            q: [
+                2.0 * d1.dot(&d2).abs(),
+                (d2.norm_squared() + 2.0 * d1.dot(&c)).abs(),
+                2.0 * d2.dot(&c).abs(),
+                c.norm_squared(),
+            ],
+        }
+    }
+
+    /// True if the disk |t| ≤ r provably holds no zero of q: Σ_{j≥1} |q_j| r^j ≤ q₀/2, so
+    /// |q − q₀| ≤ q₀/2 there, √q is analytic with |√q| ≤ √(1.5 q₀), and on the real line
+    /// |B′| ≥ √(0.5 q₀).
+    #[inline]
+    fn analytic_within(&self, r: f64) -> bool {
+        let q = &self.q;
+        r * (q[0] + r * (q[1] + r * (q[2] + r * q[3]))) <= 0.5 * self.q0
+    }
+}
+
+/// The 8-point rule's error bound relative to the arc length where |B′| is analytic on the
+/// Bernstein ellipse with ρ = 8 (the disk of [`GAUSS8_REACH`] half-lengths about the
+/// interval's midpoint): 64/(15 (1 − 8⁻²) 8¹⁶) · √1.5 / (2 √0.5) = 1.334e-14, rounded up
+/// (Trefethen's Thm 4.5 as for [`ShortRule::rel_error`]).
+pub(crate) const GAUSS8_REL_ERROR: f64 = 1.34e-14;
+
+/// (8 + 1/8)/2: the semi-major axis of E₈ in half-lengths of the interval.
+const GAUSS8_REACH: f64 = 4.0625;
+
+/// True if [`gauss_length`] of `seg` over `[a, b]` is proven within [`GAUSS8_REL_ERROR`] of
+/// the arc length (relative): |B′| has no zero near the interval (see `Quartic`). `c` is
+/// ½B‴ of the segment.
+pub(crate) fn gauss_length_is_proven(seg: &CubicBezier, c: Vector2<f64>, a: f64, b: f64) -> bool {
+    let m = 0.5 * (a + b);
+    Quartic::new(seg.deriv(m), seg.deriv2(m), c).analytic_within(GAUSS8_REACH * 0.5 * (b - a).abs())
+}
+
 /// [`short_length_at`] with B′ and B″ at the midpoint evaluated (the tests' form).
 #[cfg(test)]
 pub(crate) fn short_length(
@@ -119,6 +169,7 @@ pub(crate) fn short_length(
 /// √(1.5 q₀): the 4-point rule (ρ = 50) or else the 5-point rule (ρ = 20) then has the
 /// bound [`ShortRule::rel_error`]. Else (a sharp bend within a few interval lengths) the
 /// 8-point rule. `a > b` gives the negated length. `c` is ½B‴ of the segment.
+#[inline]
 pub(crate) fn short_length_at(
     seg: &CubicBezier,
     c: Vector2<f64>,
@@ -128,18 +179,9 @@ pub(crate) fn short_length_at(
     d2: Vector2<f64>,
 ) -> (f64, Option<f64>) {
     let h = 0.5 * (b - a);
-    // B′(m + t) = d1 + d2 t + c t² exactly (B′ is quadratic), so
-    // q(t) = |d1|² + 2 d1·d2 t + (|d2|² + 2 d1·c) t² + 2 d2·c t³ + |c|² t⁴.
-    let q0 = d1.norm_squared();
-    let q = [
-        2.0 * d1.dot(&d2).abs(),
-        (d2.norm_squared() + 2.0 * d1.dot(&c)).abs(),
-        2.0 * d2.dot(&c).abs(),
-        c.norm_squared(),
-    ];
+    let q = Quartic::new(d1, d2, c);
     for rule in [&GAUSS4, &GAUSS5] {
-        let r = rule.reach * h.abs();
-        if r * (q[0] + r * (q[1] + r * (q[2] + r * q[3]))) <= 0.5 * q0 {
+        if q.analytic_within(rule.reach * h.abs()) {
             // B′ at the nodes m ± h x from its expansion about m.
             let mut sum = 0.0;
             for (x, w) in rule.nodes.iter().zip(rule.weights) {
@@ -156,6 +198,33 @@ pub(crate) fn short_length_at(
 mod tests {
     use super::*;
     use nalgebra::Point2;
+
+    /// A random cubic in [−2, 2]², and its ½B‴.
+    fn random_cubic(rng: &mut fastrand::Rng) -> CubicBezier {
+        let mut p = || Point2::new(rng.f64() * 4.0 - 2.0, rng.f64() * 4.0 - 2.0);
+        CubicBezier::new(p(), p(), p(), p())
+    }
+
+    fn half_jerk(seg: &CubicBezier) -> Vector2<f64> {
+        (seg.deriv2(1.0) - seg.deriv2(0.0)) * 0.5
+    }
+
+    /// The 8-point rule summed over `pieces` equal pieces of [a, b]: exact to rounding for
+    /// the short pieces of the tests.
+    fn oracle(seg: &CubicBezier, a: f64, b: f64, pieces: i32) -> f64 {
+        let t = |i: i32| a + (b - a) * f64::from(i) / f64::from(pieces);
+        (0..pieces).map(|i| gauss_length(seg, t(i), t(i + 1))).sum()
+    }
+
+    /// The cusp of (0,0),(1,1),(0,1),(1,0): B′(½) = 0.
+    fn cusp() -> CubicBezier {
+        CubicBezier::new(
+            Point2::new(0.0, 0.0),
+            Point2::new(1.0, 1.0),
+            Point2::new(0.0, 1.0),
+            Point2::new(1.0, 0.0),
+        )
+    }
 
     #[test]
     fn gauss_legendre_is_exact_for_degree_15() {
@@ -192,10 +261,8 @@ mod tests {
         let mut bounded = 0;
         let cases = 20_000;
         for _ in 0..cases {
-            let p =
-                |rng: &mut fastrand::Rng| Point2::new(rng.f64() * 4.0 - 2.0, rng.f64() * 4.0 - 2.0);
-            let seg = CubicBezier::new(p(&mut rng), p(&mut rng), p(&mut rng), p(&mut rng));
-            let c = (seg.deriv2(1.0) - seg.deriv2(0.0)) * 0.5;
+            let seg = random_cubic(&mut rng);
+            let c = half_jerk(&seg);
             let len = 10f64.powf(-1.0 - 5.0 * rng.f64());
             let a = rng.f64() * (1.0 - len);
             let (a, b) = if rng.bool() {
@@ -204,12 +271,7 @@ mod tests {
                 (a + len, a)
             };
             let (l, bound) = short_length(&seg, c, a, b);
-            let oracle: f64 = (0..16)
-                .map(|i| {
-                    let t = |i: i32| a + (b - a) * f64::from(i) / 16.0;
-                    gauss_length(&seg, t(i), t(i + 1))
-                })
-                .sum();
+            let oracle = oracle(&seg, a, b, 16);
             let Some(rel) = bound else {
                 // No bound: the 8-point rule over the whole interval.
                 assert_eq!(l, gauss_length(&seg, a, b));
@@ -222,15 +284,58 @@ mod tests {
             );
         }
         assert!(bounded > cases * 3 / 4, "{bounded} of {cases}");
-        // The cusp of (0,0),(1,1),(0,1),(1,0): B′(½) = 0 lies within reach of [0.49, 0.51].
-        let cusp = CubicBezier::new(
-            Point2::new(0.0, 0.0),
-            Point2::new(1.0, 1.0),
-            Point2::new(0.0, 1.0),
-            Point2::new(1.0, 0.0),
-        );
-        let c = (cusp.deriv2(1.0) - cusp.deriv2(0.0)) * 0.5;
+        // The cusp's B′(½) = 0 lies within reach of [0.49, 0.51].
+        let cusp = cusp();
+        let c = half_jerk(&cusp);
         assert_eq!(short_length(&cusp, c, 0.49, 0.51).1, None);
         assert!(short_length(&cusp, c, 0.1, 0.1001).1.is_some());
+    }
+
+    /// Where `gauss_length_is_proven`, the 8-point rule is within its bound (oracle: the
+    /// 8-point rule on 64ths of the interval) on random cubics and intervals of 10⁻³ … 1 of
+    /// the parameter range, near-cusps among them; most of the table's eighths of a smooth
+    /// segment are proven, and an interval around a cusp is not.
+    #[test]
+    fn the_eight_point_bound_holds_where_proven() {
+        let mut rng = fastrand::Rng::with_seed(29);
+        let (mut proven, cases) = (0, 20_000);
+        for case in 0..cases {
+            let mut seg = random_cubic(&mut rng);
+            if case % 4 == 0 {
+                // Near-cusps: the inner control points crossed close to each other.
+                seg.points[2] = seg.points[1] + (seg.points[0] - seg.points[3]) * 0.3;
+            }
+            let c = half_jerk(&seg);
+            let len = 10f64.powf(-3.0 * rng.f64());
+            let a = rng.f64() * (1.0 - len);
+            let b = a + len;
+            if !gauss_length_is_proven(&seg, c, a, b) {
+                continue;
+            }
+            proven += 1;
+            let l = gauss_length(&seg, a, b);
+            let oracle = oracle(&seg, a, b, 64);
+            assert!(
+                (l - oracle).abs() <= (GAUSS8_REL_ERROR + 64.0 * f64::EPSILON) * oracle,
+                "{seg:?} [{a}, {b}]: {l} vs {oracle}"
+            );
+        }
+        assert!(proven > cases / 4, "{proven} of {cases}");
+        // The eighths of a gentle arc-like segment are all proven.
+        let arc = CubicBezier::new(
+            Point2::new(0.0, 0.0),
+            Point2::new(0.2, 0.0),
+            Point2::new(0.4, 0.05),
+            Point2::new(0.55, 0.2),
+        );
+        let c = half_jerk(&arc);
+        for i in 0..8 {
+            let (a, b) = (f64::from(i) / 8.0, f64::from(i + 1) / 8.0);
+            assert!(gauss_length_is_proven(&arc, c, a, b), "eighth {i}");
+        }
+        let cusp = cusp();
+        let c = half_jerk(&cusp);
+        assert!(!gauss_length_is_proven(&cusp, c, 0.375, 0.5));
+        assert!(!gauss_length_is_proven(&cusp, c, 0.5, 0.625));
     }
 }

@@ -2,7 +2,7 @@
 
 use nalgebra::Vector2;
 
-use super::arclength::{ArcLengthTable, Derivatives};
+use super::arclength::{ArcLengthTable, Marcher};
 use super::bezier::curvature_of;
 use super::curvature::CurvatureMax;
 use super::quadrature::gauss3_length;
@@ -97,8 +97,6 @@ pub(crate) fn sample_with_peaks(
         });
     }
     let n = n as usize;
-    let mut out = Vec::with_capacity(n + 2);
-    let mut walker = table.walker();
     let mut extra: Vec<(f64, usize, f64)> = Vec::new();
     for (seg, &peak) in peaks.iter().enumerate() {
         // (A NaN or infinite peak counts as sharp.)
@@ -120,18 +118,27 @@ pub(crate) fn sample_with_peaks(
         }
     }
     extra.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut extra = extra.into_iter().peekable();
+    let mut out = Vec::with_capacity(n + 2);
+    let mut marcher = Marcher::new(table);
     let mut headings = Headings::default();
-    // Every point in increasing arc length through one walker: the regular ones, and the
+    // Every point in increasing arc length through one marcher: the regular ones, and the
     // extra ones without a known parameter between them.
     let mut at = |s: f64, seg: usize, u: f64| {
-        let (seg, u, derivatives) = if u.is_nan() {
-            walker.locate_with_derivatives(s)
+        if u.is_nan() {
+            let (_, u, (d1, d2)) = marcher.locate(s);
+            let p = marcher.point(u);
+            Sample {
+                s,
+                x: p.x,
+                y: p.y,
+                heading: headings.next(d1),
+                curvature: curvature_of(d1, d2),
+            }
         } else {
-            (seg, u, None)
-        };
-        point_with(spline, s, seg, u, derivatives, &mut headings)
+            point(spline, s, seg, u, &mut headings)
+        }
     };
+    let mut extra = extra.into_iter().peekable();
     for i in 0..=n {
         let s = i as f64 * step;
         while let Some(&(se, seg, u)) = extra.peek() {
@@ -214,28 +221,17 @@ pub(crate) fn quick_samples(spline: &Spline, lengths: &[f64], upto: f64, step: f
 
 /// The sample of `spline` at parameter `u` of segment `seg`, labelled with arc length `s`;
 /// its heading from `headings` (the previous sample's, for a sequence).
+#[inline]
 fn point(spline: &Spline, s: f64, seg: usize, u: f64, headings: &mut Headings) -> Sample {
-    point_with(spline, s, seg, u, None, headings)
-}
-
-/// [`point`], with B′ and B″ at `u` where they are known.
-fn point_with(
-    spline: &Spline,
-    s: f64,
-    seg: usize,
-    u: f64,
-    derivatives: Option<Derivatives>,
-    headings: &mut Headings,
-) -> Sample {
     let b = &spline.segments()[seg];
     let p = b.eval(u);
-    let (d1, d2) = derivatives.unwrap_or_else(|| (b.deriv(u), b.deriv2(u)));
+    let d1 = b.deriv(u);
     Sample {
         s,
         x: p.x,
         y: p.y,
         heading: headings.next(d1),
-        curvature: curvature_of(d1, d2),
+        curvature: curvature_of(d1, b.deriv2(u)),
     }
 }
 
@@ -261,6 +257,7 @@ struct Headings {
 }
 
 impl Headings {
+    #[inline]
     fn next(&mut self, d1: Vector2<f64>) -> f64 {
         use std::f64::consts::PI;
         if let Some((p, h)) = self.prev
