@@ -272,6 +272,22 @@ impl ProfileOptions {
         self.max_speed.min(lateral).min(wheel)
     }
 
+    /// The square of [`ProfileOptions::speed_cap`], without its square roots: the lateral
+    /// limit's square is a_lat / |κ|.
+    fn speed_cap_squared(&self, kappa: f64) -> f64 {
+        let k = kappa.abs();
+        let lateral = if k > 0.0 {
+            self.max_lateral_accel / k
+        } else {
+            f64::INFINITY
+        };
+        let wheel =
+            self.max_wheel_speed * self.wheel_radius / (1.0 + k * self.wheel_separation / 2.0);
+        (self.max_speed * self.max_speed)
+            .min(lateral)
+            .min(wheel * wheel)
+    }
+
     /// The wheel angular speeds `(ω_l, ω_r)` (rad/s) for forward speed `v` on curvature
     /// `kappa`: eq. (1) solved for the wheels with `ω = v κ`,
     /// `ω_r,l = (v ± ω l_w/2) / r_w`.
@@ -349,10 +365,10 @@ pub fn speed_profile(samples: &[Sample], options: &ProfileOptions) -> Result<Pro
     let n = samples.len();
     let s = |i: usize| samples[i].s;
     let a = options.max_accel;
+    // The caps and the passes run on w = v²: the bounds are linear there (no square root
+    // in the chain from sample to sample, none in the caps), one root per sample at the end.
     let cap = sample_caps(samples, options);
-    // The passes run on w = v²: the bounds are linear there (no square root in the chain
-    // from sample to sample), one root per sample at the end.
-    let mut w: Vec<f64> = cap.iter().map(|c| c * c).collect();
+    let mut w = cap.clone();
     w[0] = w[0].min(options.start_speed * options.start_speed);
     w[n - 1] = w[n - 1].min(options.end_speed * options.end_speed);
     // Forward pass: v_{i+1}² ≤ v_i² + 2 a Δs.
@@ -363,26 +379,27 @@ pub fn speed_profile(samples: &[Sample], options: &ProfileOptions) -> Result<Pro
     for i in (0..n - 1).rev() {
         w[i] = w[i].min(w[i + 1] + 2.0 * a * (s(i + 1) - s(i)));
     }
-    // √(x²) rounds back to x exactly (binary floating point, x² not subnormal), so a speed
-    // held at its cap is the cap itself.
+    // A speed held at its cap is the root of the same square as the cap's.
     let v: Vec<f64> = w.iter().map(|w| w.sqrt()).collect();
     let mut t = Vec::with_capacity(n);
     t.push(0.0);
     for i in 0..n - 1 {
         // Inside the interval: the lower cap of its ends, but never below the end speeds (the
         // faster end may be above the slower end's cap).
-        let inner = cap[i].min(cap[i + 1]).max(v[i]).max(v[i + 1]);
+        let inner = cap[i].min(cap[i + 1]).max(w[i]).max(w[i + 1]);
         let dt = interval_time(v[i], v[i + 1], s(i + 1) - s(i), inner, a);
         t.push(t[i] + dt);
     }
     let mut omega = Vec::with_capacity(n);
     let mut omega_left = Vec::with_capacity(n);
     let mut omega_right = Vec::with_capacity(n);
+    // eq. (1) for the wheels, as `wheel_speeds`, with the divisions by r_w as products.
+    let (half, inv_radius) = (options.wheel_separation / 2.0, 1.0 / options.wheel_radius);
     for (&vi, p) in v.iter().zip(samples) {
-        let (l, r) = options.wheel_speeds(vi, p.curvature);
-        omega.push(vi * p.curvature);
-        omega_left.push(l);
-        omega_right.push(r);
+        let yaw = vi * p.curvature;
+        omega.push(yaw);
+        omega_left.push((vi - yaw * half) * inv_radius);
+        omega_right.push((vi + yaw * half) * inv_radius);
     }
     Ok(Profile {
         travel_time: t[n - 1],
@@ -395,7 +412,7 @@ pub fn speed_profile(samples: &[Sample], options: &ProfileOptions) -> Result<Pro
     })
 }
 
-/// The highest speed at each sample (two or more, arc lengths increasing): the caps of
+/// The square of the highest speed at each sample (two or more, arc lengths increasing): the caps of
 /// [`ProfileOptions::speed_cap`] and of the wheels' acceleration where the curvature changes
 /// (module docs), with `dκ/ds` the central difference of the curvatures (one-sided at the
 /// ends). The curvature a cap reads is the sample's, or the rate at which the heading turns
@@ -420,28 +437,30 @@ fn sample_caps(samples: &[Sample], options: &ProfileOptions) -> Vec<f64> {
             let rate =
                 (samples[hi].curvature - samples[lo].curvature) / (samples[hi].s - samples[lo].s);
             let wheels = if rate != 0.0 {
-                (options.max_accel / (half_track * rate.abs())).sqrt()
+                options.max_accel / (half_track * rate.abs())
             } else {
                 f64::INFINITY
             };
-            options.speed_cap(kappa).min(wheels)
+            options.speed_cap_squared(kappa).min(wheels)
         })
         .collect()
 }
 
 /// The least time to cover `ds` from speed `v0` to speed `v1` with `|acceleration| ≤ a` and
-/// speed ≤ `cap`, given that the passes made `|v1² − v0²| ≤ 2 a ds` and `v0, v1 ≤ cap`:
-/// accelerate, cruise at `cap` if it is reached, brake.
-fn interval_time(v0: f64, v1: f64, ds: f64, cap: f64, a: f64) -> f64 {
+/// speed ≤ √`cap2`, given that the passes made `|v1² − v0²| ≤ 2 a ds` and `v0, v1 ≤ √cap2`:
+/// accelerate, cruise at the cap if it is reached, brake.
+fn interval_time(v0: f64, v1: f64, ds: f64, cap2: f64, a: f64) -> f64 {
     // Where the accelerating and braking parabolas meet: v_p² = (v0² + v1²)/2 + a ds.
     let d = (v1 * v1 - v0 * v0) / (2.0 * a);
-    let peak = ((v0 * v0 + v1 * v1) / 2.0 + a * ds).sqrt();
-    if peak <= cap {
+    let peak2 = (v0 * v0 + v1 * v1) / 2.0 + a * ds;
+    if peak2 <= cap2 {
+        let peak = peak2.sqrt();
         // (v_p − v0)/a + (v_p − v1)/a, written without the cancellation of the
         // differences: v_p − v0 = (v_p² − v0²)/(v_p + v0) = a (ds + d)/(v_p + v0). With one
         // phase only (d = ±ds) this is 2 Δs / (v0 + v1).
         (ds + d).max(0.0) / (peak + v0) + (ds - d).max(0.0) / (peak + v1)
     } else {
+        let cap = cap2.sqrt();
         let ramps = (2.0 * cap * cap - v0 * v0 - v1 * v1) / (2.0 * a);
         (2.0 * cap - v0 - v1) / a + (ds - ramps).max(0.0) / cap
     }
@@ -728,7 +747,8 @@ mod tests {
             let n = s.len();
             let tol = 1e-9;
             let a = o.max_accel();
-            let caps = sample_caps(&samples_from(&s, &k), &o);
+            let caps: Vec<f64> =
+                sample_caps(&samples_from(&s, &k), &o).iter().map(|c| c.sqrt()).collect();
             for i in 0..n {
                 let v = p.v[i];
                 prop_assert!(v >= 0.0);
