@@ -280,6 +280,20 @@ pub fn geodesic(
     robot_radius: f64,
     options: &GeodesicOptions,
 ) -> Result<Geodesic> {
+    geodesic_below(planner, start, goal, robot_radius, options, f64::INFINITY)
+}
+
+/// [`geodesic`], if it is shorter than `upper`: the same path (only paths shorter than
+/// `upper` are searched, so with the length of any feasible path as `upper` the search prunes
+/// from its first expansion), else [`Error::NoPath`].
+pub(crate) fn geodesic_below(
+    planner: &Planner,
+    start: Point2<f64>,
+    goal: Point2<f64>,
+    robot_radius: f64,
+    options: &GeodesicOptions,
+    upper: f64,
+) -> Result<Geodesic> {
     finite("robot radius", robot_radius)?;
     if robot_radius < MIN_GEODESIC_RADIUS {
         return Err(Error::OutOfRange {
@@ -328,7 +342,7 @@ pub fn geodesic(
     let mut counters = Counters::default();
     let map = map_graph(planner, r, &mut work)?;
     let graph = build(planner, &map, r, tolerance, [start, goal], &mut stats);
-    let steps = graph.shortest(&mut work, &mut counters);
+    let steps = graph.shortest(upper, &mut work, &mut counters);
     stats.expanded = counters.expanded;
     stats.candidates = counters.candidates;
     stats.visibility_tests = counters.visibility_tests;

@@ -310,14 +310,18 @@ impl Graph<'_> {
         Ok(edges)
     }
 
-    /// The shortest path from the start to the goal: its length (the sum of the closed-form
-    /// tangent lengths and arc lengths) and the arcs it wraps, in order (none for the straight
-    /// segment).
+    /// The shortest path from the start to the goal shorter than `upper` (∞: any): its length
+    /// (the sum of the closed-form tangent lengths and arc lengths) and the arcs it wraps, in
+    /// order (none for the straight segment). A finite `upper` (the length of a path known to
+    /// be feasible) prunes from the first expansion on what the search would otherwise only
+    /// prune once it has reached the goal.
     ///
     /// # Errors
-    /// [`Error::NoPath`] if the goal is not reachable; the budget's error if `work` runs out.
+    /// [`Error::NoPath`] if no path to the goal is shorter than `upper`; the budget's error if
+    /// `work` runs out.
     pub(crate) fn shortest(
         &self,
+        upper: f64,
         work: &mut Work,
         counters: &mut Counters,
     ) -> Result<(f64, Vec<Step>)> {
@@ -333,7 +337,7 @@ impl Graph<'_> {
         let mut expanded: Vec<Vec<(f64, f64)>> = vec![Vec::new(); 2 * n];
         let mut states: Vec<State> = Vec::new();
         let mut heap = BinaryHeap::new();
-        let mut upper = f64::INFINITY;
+        let mut upper = upper;
         let mut best: Option<u32> = None;
         // (angle a, cost g) at (arc, turn) is dominated by an expanded arrival no later along
         // the arc that can follow it to a at no greater cost (exactly: every departure a can

@@ -42,7 +42,7 @@ use crate::clearance::{ClearanceOptions, ClearanceReport, Obstacles};
 use crate::curve::{ArcLengthTable, DUPLICATE_TOLERANCE, MAX_ANCHORS, Spline, distinct};
 use crate::error::Error;
 use crate::error::{Result, positive};
-use crate::geodesic::{GeodesicOptions, geodesic};
+use crate::geodesic::{GeodesicOptions, geodesic, geodesic_below};
 use crate::resample::anchor_gaps;
 use crate::search::{LatticePath, MAX_LATTICE_CELLS, SearchAlgorithm, SearchLattice};
 
@@ -312,13 +312,18 @@ pub(super) fn safe_smooth_measured(
     let (mut margin, mut through_gap) = (margin, false);
     if front_end == FrontEnd::Taut {
         let length = best.length(options)?;
+        let taut = best
+            .waypoints
+            .windows(2)
+            .map(|w| (w[1] - w[0]).norm())
+            .sum();
         if let Some((route, rho)) = through_gaps(
             planner,
             start,
             goal,
             options,
             lattice.cell_size(),
-            length,
+            (length, taut),
             shortest,
         ) {
             let slack = rho - r;
@@ -655,7 +660,7 @@ fn through_gaps(
     goal: Pose,
     options: &PlanOptions,
     cell: f64,
-    length: f64,
+    (length, taut): (f64, f64),
     shortest: f64,
 ) -> Option<(Vec<Point2<f64>>, f64)> {
     let r = options.robot_radius();
@@ -708,7 +713,13 @@ fn through_gaps(
         if rho - r <= delta / 64.0 {
             return None;
         }
-        if let Ok(g) = geodesic(planner, a, b, rho, &budget) {
+        // The lattice route's taut polyline (pulled at r + δ, where the lattice allowed) is
+        // usually a feasible path at ρ: the search below its length finds the same geodesic
+        // with a fraction of the tangents; where it finds none, the search without it.
+        let below = (taut * (1.0 + 1e-9)).max(taut + 1e-9);
+        let found = geodesic_below(planner, a, b, rho, &budget, below)
+            .or_else(|_| geodesic(planner, a, b, rho, &budget));
+        if let Ok(g) = found {
             return shorter(g.length).then(|| (g.polyline((rho - r) / 8.0), rho));
         }
     }
