@@ -32,19 +32,6 @@ pub(super) fn aabb_aabb_distance_squared(mins: Vector, maxs: Vector, b: &Aabb) -
     dx * dx + dy * dy
 }
 
-/// Squared distance from `c` to segment `ab`: its projection on the line, clamped to the
-/// segment.
-fn point_segment_distance_squared(c: Vector, a: Vector, b: Vector) -> f64 {
-    let d = b - a;
-    let len2 = d.dot(d);
-    let t = if len2 > 0.0 {
-        ((c - a).dot(d) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (a + d * t - c).length_squared()
-}
-
 /// Squared distance from `p` to the closed box `[mins, maxs]` (see [`aabb_point_distance`]).
 fn aabb_point_distance_squared(mins: Vector, maxs: Vector, p: Vector) -> f64 {
     let dx = (mins.x - p.x).max(p.x - maxs.x).max(0.0);
@@ -53,8 +40,25 @@ fn aabb_point_distance_squared(mins: Vector, maxs: Vector, p: Vector) -> f64 {
 }
 
 /// True if segment `ab` meets the closed rectangle (Liang–Barsky clipping).
+///
+/// Separating axes, without divisions: the segment's bounding box overlaps the rectangle, and
+/// the rectangle's corners are not all strictly on one side of the segment's line (a point
+/// segment: its line's sides are all 0, so it meets where it lies in the rectangle).
 fn segment_meets_rect(a: Vector, b: Vector, rect: &Aabb) -> bool {
-    clip(a, b - a, rect.mins, rect.maxs, &mut (0.0, 1.0))
+    let (lo, hi) = (a.min(b), a.max(b));
+    let (mins, maxs) = (rect.mins, rect.maxs);
+    if lo.x > maxs.x || hi.x < mins.x || lo.y > maxs.y || hi.y < mins.y {
+        return false;
+    }
+    let d = b - a;
+    let side = |x: f64, y: f64| d.perp_dot(Vector::new(x, y) - a);
+    let sides = [
+        side(mins.x, mins.y),
+        side(maxs.x, mins.y),
+        side(maxs.x, maxs.y),
+        side(mins.x, maxs.y),
+    ];
+    sides.iter().any(|&s| s >= 0.0) && sides.iter().any(|&s| s <= 0.0)
 }
 
 /// Liang–Barsky clipping: narrows `t` to the parameters where `a + t d` lies in the closed
@@ -84,11 +88,18 @@ pub(super) fn segment_rect_distance(a: Vector, b: Vector, rect: &Aabb) -> f64 {
     }
     // Disjoint convex sets: the distance is attained at a vertex of one of them. (One square
     // root of the least square: the same value as the least root, the root being monotone
-    // and correctly rounded.)
+    // and correctly rounded.) A corner whose projection on the segment's line falls at or
+    // beyond an end is no closer to the segment than that end is to the rectangle: only the
+    // corners that project inside it are measured (one division each).
     let mut d2 = aabb_point_distance_squared(rect.mins, rect.maxs, a)
         .min(aabb_point_distance_squared(rect.mins, rect.maxs, b));
+    let d = b - a;
+    let len2 = d.dot(d);
     for c in rect.vertices() {
-        d2 = d2.min(point_segment_distance_squared(c, a, b));
+        let along = (c - a).dot(d);
+        if along > 0.0 && along < len2 {
+            d2 = d2.min((a + d * (along / len2) - c).length_squared());
+        }
     }
     d2.sqrt()
 }
@@ -150,6 +161,19 @@ pub(super) fn hull_rect_distance(pts: &[Vector], rect: &Aabb) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Squared distance from `c` to segment `ab`: its projection on the line, clamped to the
+    /// segment.
+    fn point_segment_distance_squared(c: Vector, a: Vector, b: Vector) -> f64 {
+        let d = b - a;
+        let len2 = d.dot(d);
+        let t = if len2 > 0.0 {
+            ((c - a).dot(d) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (a + d * t - c).length_squared()
+    }
     use crate::clearance::Obstacles;
     use crate::clearance::oracles::{arb_grid, map_point};
     use parry2d_f64::query::PointQuery;
@@ -224,5 +248,64 @@ mod tests {
         let quad = [p(2.0, 1.5), p(1.5, 2.0), p(3.0, 3.0), p(3.0, 2.0)];
         let want = point_segment_distance_squared(p(1.0, 1.0), p(2.0, 1.5), p(1.5, 2.0)).sqrt();
         assert!((hull_rect_distance(&quad, &rect) - want).abs() < 1e-15);
+    }
+
+    /// `segment_rect_distance` against the formula it replaced (Liang–Barsky clipping for
+    /// contact, then both ends to the rectangle and every corner to the segment, a corner
+    /// beyond an end measured to `a + 1·(b − a)` rather than to `b`): within the rounding of
+    /// the coordinates wherever they are apart, on random segments (points, axis-parallel
+    /// ones, ones grazing a side or a corner) and rectangles; where only one reports contact,
+    /// the other's distance is within rounding of 0.
+    #[test]
+    fn segment_rect_distance_is_the_clipping_formula() {
+        let oracle = |a: Vector, b: Vector, rect: &Aabb| {
+            if clip(a, b - a, rect.mins, rect.maxs, &mut (0.0, 1.0)) {
+                return 0.0;
+            }
+            let mut d2 = aabb_point_distance_squared(rect.mins, rect.maxs, a)
+                .min(aabb_point_distance_squared(rect.mins, rect.maxs, b));
+            for c in rect.vertices() {
+                d2 = d2.min(point_segment_distance_squared(c, a, b));
+            }
+            d2.sqrt()
+        };
+        let mut rng = fastrand::Rng::with_seed(31);
+        let grid = |rng: &mut fastrand::Rng| {
+            // On a coarse grid half the time: sides, corners and axis-parallel segments.
+            if rng.bool() {
+                f64::from(rng.i32(-8..8)) * 0.25
+            } else {
+                rng.f64() * 4.0 - 2.0
+            }
+        };
+        let (mut apart, mut contact) = (0, 0);
+        for _ in 0..200_000 {
+            let (x0, y0) = (grid(&mut rng), grid(&mut rng));
+            let rect = Aabb::new(
+                Vector::new(x0, y0),
+                Vector::new(x0 + rng.f64() * 1.5, y0 + rng.f64() * 1.5),
+            );
+            let a = Vector::new(grid(&mut rng), grid(&mut rng));
+            let b = if rng.u8(0..8) == 0 {
+                a
+            } else {
+                Vector::new(grid(&mut rng), grid(&mut rng))
+            };
+            let (got, want) = (segment_rect_distance(a, b, &rect), oracle(a, b, &rect));
+            if got > 0.0 && want > 0.0 {
+                apart += 1;
+                assert!(
+                    (got - want).abs() <= 16.0 * f64::EPSILON,
+                    "{a} {b} {rect:?}: {got} vs {want}"
+                );
+            } else {
+                contact += 1;
+                assert!(got.max(want) <= 1e-12, "{a} {b} {rect:?}: {got} vs {want}");
+            }
+        }
+        assert!(
+            apart > 50_000 && contact > 20_000,
+            "{apart} apart, {contact} in contact"
+        );
     }
 }
