@@ -697,9 +697,13 @@ fn through_gaps(
     let obstacles = planner.obstacles();
     let bound = (1.0 - MAX_DETOUR) * length;
     let shorter = |l: f64| l < bound;
-    if !shorter(taut::length_below(&w, obstacles, r, 0.0, bound)) {
-        return None;
-    }
+    // The route is taken where both its taut polyline at r and the geodesic at ρ are shorter
+    // (the same answer in either order). The geodesic is asked first: on the bundled maze's
+    // random queries the pull said yes to every route the geodesic said no to (and on the
+    // quality benchmark's other maps to none the geodesic said yes to), so asked first it
+    // spares the pull (setting 1: −8 % per re-plan; setting 2, where the pull was the
+    // cheaper no, +9 %; 60 random queries −4.6 %).
+    let taut_is_shorter = || shorter(taut::length_below(&w, obstacles, r, 0.0, bound));
     let ends = obstacles.distance(a).min(obstacles.distance(b));
     let delta = options.safety_margin();
     let budget = GeodesicOptions::default().with_max_work(GAP_WORK);
@@ -720,7 +724,8 @@ fn through_gaps(
         let found = geodesic_below(planner, a, b, rho, &budget, below)
             .or_else(|_| geodesic(planner, a, b, rho, &budget));
         if let Ok(g) = found {
-            return shorter(g.length).then(|| (g.polyline((rho - r) / 8.0), rho));
+            return (shorter(g.length) && taut_is_shorter())
+                .then(|| (g.polyline((rho - r) / 8.0), rho));
         }
     }
     None
