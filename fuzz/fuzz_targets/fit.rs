@@ -98,8 +98,11 @@ fuzz_target!(|input: Input| {
 
 /// |κ| at 65 points of `seg` (f64, from the control points) is at most `max` (10⁻⁹ relative),
 /// wherever that evaluation is well conditioned: the control polygon's differences at least
-/// 10⁻² of its coordinates, |B′| at least 10⁻² of them, and B′ × B″ not cancelling by more
-/// than 10⁴ (then κ is within about 10⁻¹¹ of the exact curve's).
+/// 10⁻² of its coordinates, |B′| at least 10⁻² of them, |B″| at least 10⁻⁴ of them (B″ is a
+/// second difference of the control points, rounded to about 24 ε of their coordinates: a
+/// straight segment 45° from (−8577.5, −8577.5) to the origin had a B″ of rounding alone and
+/// κ ≈ 7·10⁻¹⁶ 1/m, evaluated 4·10⁻⁵ apart by the two formulas), and B′ × B″ not cancelling
+/// by more than 10⁴ (then κ is within about 10⁻¹¹ of the exact curve's).
 fn never_below(seg: &c2path::CubicBezier, max: f64) {
     let p = seg.points;
     let scale = p.iter().map(|q| q.coords.amax()).fold(0.0, f64::max);
@@ -117,7 +120,7 @@ fn never_below(seg: &c2path::CubicBezier, max: f64) {
         let speed = d1.norm();
         let kappa = cross / (speed * speed * speed);
         let cancel = speed * d2.norm() / cross;
-        if kappa.is_finite() && cancel < 1e4 && speed > 1e-2 * size {
+        if kappa.is_finite() && cancel < 1e4 && speed > 1e-2 * size && d2.norm() > 1e-4 * scale {
             assert!(
                 kappa <= max * (1.0 + 1e-9),
                 "|κ({u})| = {kappa} above the max {max}"
