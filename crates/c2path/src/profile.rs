@@ -260,20 +260,13 @@ impl ProfileOptions {
     /// The highest speed allowed at curvature `kappa` by v_max, the lateral acceleration and
     /// the wheel speed limit (module docs).
     pub fn speed_cap(&self, kappa: f64) -> f64 {
-        let k = kappa.abs();
-        let lateral = if k > 0.0 {
-            (self.max_lateral_accel / k).sqrt()
-        } else {
-            f64::INFINITY
-        };
-        // eq. (1): the faster wheel turns at v (1 + |κ| l_w/2) / r_w.
-        let wheel =
-            self.max_wheel_speed * self.wheel_radius / (1.0 + k * self.wheel_separation / 2.0);
-        self.max_speed.min(lateral).min(wheel)
+        // √(x²) rounds back to x exactly (x² not subnormal): the cap itself.
+        self.speed_cap_squared(kappa).sqrt()
     }
 
-    /// The square of [`ProfileOptions::speed_cap`], without its square roots: the lateral
-    /// limit's square is a_lat / |κ|.
+    /// The square of [`ProfileOptions::speed_cap`], without square roots: v_max², the
+    /// lateral limit a_lat / |κ|, and the wheels' (eq. (1): the faster wheel turns at
+    /// v (1 + |κ| l_w/2) / r_w).
     fn speed_cap_squared(&self, kappa: f64) -> f64 {
         let k = kappa.abs();
         let lateral = if k > 0.0 {
@@ -292,11 +285,13 @@ impl ProfileOptions {
     /// `kappa`: eq. (1) solved for the wheels with `ω = v κ`,
     /// `ω_r,l = (v ± ω l_w/2) / r_w`.
     pub fn wheel_speeds(&self, v: f64, kappa: f64) -> (f64, f64) {
+        // The division by r_w as a product: in the profile's loop over the samples the
+        // reciprocal is taken once.
+        let (half, inv_radius) = (self.wheel_separation / 2.0, 1.0 / self.wheel_radius);
         let omega = v * kappa;
-        let half = omega * self.wheel_separation / 2.0;
         (
-            (v - half) / self.wheel_radius,
-            (v + half) / self.wheel_radius,
+            (v - omega * half) * inv_radius,
+            (v + omega * half) * inv_radius,
         )
     }
 }
@@ -393,13 +388,11 @@ pub fn speed_profile(samples: &[Sample], options: &ProfileOptions) -> Result<Pro
     let mut omega = Vec::with_capacity(n);
     let mut omega_left = Vec::with_capacity(n);
     let mut omega_right = Vec::with_capacity(n);
-    // eq. (1) for the wheels, as `wheel_speeds`, with the divisions by r_w as products.
-    let (half, inv_radius) = (options.wheel_separation / 2.0, 1.0 / options.wheel_radius);
     for (&vi, p) in v.iter().zip(samples) {
-        let yaw = vi * p.curvature;
-        omega.push(yaw);
-        omega_left.push((vi - yaw * half) * inv_radius);
-        omega_right.push((vi + yaw * half) * inv_radius);
+        let (l, r) = options.wheel_speeds(vi, p.curvature);
+        omega.push(vi * p.curvature);
+        omega_left.push(l);
+        omega_right.push(r);
     }
     Ok(Profile {
         travel_time: t[n - 1],

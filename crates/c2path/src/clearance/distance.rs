@@ -39,7 +39,7 @@ fn aabb_point_distance_squared(mins: Vector, maxs: Vector, p: Vector) -> f64 {
     dx * dx + dy * dy
 }
 
-/// True if segment `ab` meets the closed rectangle (Liang–Barsky clipping).
+/// True if segment `ab` meets the closed rectangle.
 ///
 /// Separating axes, without divisions: the segment's bounding box overlaps the rectangle, and
 /// the rectangle's corners are not all strictly on one side of the segment's line (a point
@@ -161,6 +161,10 @@ pub(super) fn hull_rect_distance(pts: &[Vector], rect: &Aabb) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::clearance::Obstacles;
+    use crate::clearance::oracles::{arb_grid, map_point};
+    use parry2d_f64::query::PointQuery;
+    use proptest::prelude::*;
 
     /// Squared distance from `c` to segment `ab`: its projection on the line, clamped to the
     /// segment.
@@ -174,10 +178,6 @@ mod tests {
         };
         (a + d * t - c).length_squared()
     }
-    use crate::clearance::Obstacles;
-    use crate::clearance::oracles::{arb_grid, map_point};
-    use parry2d_f64::query::PointQuery;
-    use proptest::prelude::*;
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(300))]

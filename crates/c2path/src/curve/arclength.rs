@@ -226,8 +226,7 @@ impl ArcLengthTable {
         match self.step_over_joint(seg, k) {
             Some((seg, k)) => {
                 let interval = [self.u[k], self.u[k + 1], self.s[k], self.s[k + 1]];
-                let mut m = Marcher::new(self);
-                m.enter(seg, interval[0], Some(interval[2]));
+                let mut m = Marcher::at(self, seg, interval[0], Some(interval[2]));
                 (seg, m.solve_in(interval, s))
             }
             None => (seg, 1.0),
@@ -352,6 +351,11 @@ const MARCH_STEPS: usize = 4;
 impl<'a> Marcher<'a> {
     /// A marcher from the start of `table`'s curve.
     pub(crate) fn new(table: &'a ArcLengthTable) -> Self {
+        Self::at(table, 0, 0.0, Some(0.0))
+    }
+
+    /// A marcher measuring from parameter `u` of segment `seg`, as [`Marcher::enter`].
+    fn at(table: &'a ArcLengthTable, seg: usize, u: f64, s: Option<f64>) -> Self {
         let mut m = Marcher {
             table,
             seg: 0,
@@ -366,7 +370,7 @@ impl<'a> Marcher<'a> {
             err: 0.0,
             tol: table.accuracy * 0.1,
         };
-        m.enter(0, 0.0, None);
+        m.enter(seg, u, s);
         m
     }
 
@@ -401,6 +405,44 @@ impl<'a> Marcher<'a> {
         a1 + a2 * (2.0 * u)
     }
 
+    /// The Taylor step of u(s) from the measured point towards arc length `s`:
+    /// u + δ/v − v′δ²/(2v³) with v′ = B′·B″/v (eq. 16), and how far the expansion is
+    /// stretched (v′δ/v², useless near 1/2, e.g. near a cusp where v → 0; NaN there).
+    #[inline]
+    fn taylor_step(&self, s: f64) -> (f64, f64) {
+        let inv = 1.0 / self.speed;
+        let (step, curl) = ((s - self.s) * inv, self.d1.dot(&self.d2) * inv * inv);
+        (self.u + step - 0.5 * curl * step * step, curl * step)
+    }
+
+    /// Moves the measured point to `u`, adding the arc length to it (eq. 15) by the short
+    /// rules, their bounds summed in `err` within half the tolerance. Past that budget, or
+    /// where no short rule has a bound (a sharp bend near, or a long step), the arc length is
+    /// the table's at `u` (`from_table`, the bounds starting again) or the 8-point rule's
+    /// over the step.
+    #[inline]
+    fn measure_to(&mut self, u: f64, from_table: bool) {
+        let b = &self.table.segments[self.seg];
+        let m = 0.5 * (self.u + u);
+        let (l, bound) = short_length_at(b, self.a[2], self.u, u, self.deriv(m), self.deriv2(m));
+        match bound {
+            Some(rel) if self.err + rel * l.abs() <= 0.5 * self.tol => {
+                self.err += rel * l.abs();
+                self.s += l;
+            }
+            _ if from_table => {
+                self.s = self.table.length_at(self.seg, u).unwrap_or(self.s + l);
+                self.err = 0.0;
+            }
+            Some(_) => self.s += gauss_length(b, self.u, u),
+            None => self.s += l,
+        }
+        self.u = u;
+        self.d1 = self.deriv(u);
+        self.d2 = self.deriv2(u);
+        self.speed = self.d1.norm();
+    }
+
     /// The point B(u) of the current segment (power form: within rounding of the Bernstein
     /// form of [`CubicBezier::eval`]).
     #[inline]
@@ -427,40 +469,16 @@ impl<'a> Marcher<'a> {
         if s >= self.end - tol {
             return (self.seg, 1.0, (self.deriv(1.0), self.deriv2(1.0)));
         }
-        let budget = 0.5 * tol;
-        let c = self.a[2];
-        let b = &t.segments[self.seg];
         for _ in 0..MARCH_STEPS {
-            let f = self.s - s;
-            if f.abs() <= tol {
+            if (self.s - s).abs() <= tol {
                 return (self.seg, self.u, (self.d1, self.d2));
             }
-            // The Taylor step of u(s) from the measured point: u − f/v − v′f²/(2v³), with
-            // v′ = B′·B″/v. Near a cusp (v → 0) it is useless. NaN fails the test.
-            let inv = 1.0 / self.speed;
-            let (step, curl) = (-f * inv, self.d1.dot(&self.d2) * inv * inv);
-            let u = self.u + step - 0.5 * curl * step * step;
-            if !((curl * step).abs() < 0.5 && (0.0..=1.0).contains(&u)) {
+            let (u, stretch) = self.taylor_step(s);
+            // (NaN fails the test.)
+            if !(stretch.abs() < 0.5 && (0.0..=1.0).contains(&u)) {
                 break;
             }
-            let m = 0.5 * (self.u + u);
-            let (l, bound) = short_length_at(b, c, self.u, u, self.deriv(m), self.deriv2(m));
-            match bound {
-                Some(rel) if self.err + rel * l.abs() <= budget => {
-                    self.err += rel * l.abs();
-                    self.s += l;
-                }
-                // A step without a bound (a sharp bend near, or a long step), or past the
-                // budget: the table's arc length there, and the bounds start again.
-                _ => {
-                    self.s = t.length_at(self.seg, u).unwrap_or(self.s + l);
-                    self.err = 0.0;
-                }
-            }
-            self.u = u;
-            self.d1 = self.deriv(u);
-            self.d2 = self.deriv2(u);
-            self.speed = self.d1.norm();
+            self.measure_to(u, true);
             let f = self.s - s;
             if f.abs() <= tol {
                 return (self.seg, u, (self.d1, self.d2));
@@ -498,32 +516,16 @@ impl<'a> Marcher<'a> {
         if s >= s1 - tol {
             return u1;
         }
-        let b = &self.table.segments[self.seg];
-        let budget = 0.5 * tol;
-        let c = self.a[2];
         // |s″(u)| = |B′·B″|/|B′| ≤ |B″|, largest at an end of the interval (B″ is linear).
         let bend = self.deriv2(u0).norm().max(self.deriv2(u1).norm());
         let (mut lo, mut hi) = (u0, u1);
-        let v = self.speed;
-        let (step, curl) = ((s - self.s) / v, self.d1.dot(&self.d2) / (v * v));
-        // Near a cusp (v → 0) the expansion is useless. NaN fails the tests.
-        let mut u = self.u + step - 0.5 * curl * step * step;
-        if !((curl * step).abs() < 0.5 && u > u0 && u < u1) {
+        // (NaN fails the test.)
+        let (mut u, stretch) = self.taylor_step(s);
+        if !(stretch.abs() < 0.5 && u > u0 && u < u1) {
             u = u0 + (s - s0) / (s1 - s0) * (u1 - u0);
         }
         for _ in 0..20 {
-            let m = 0.5 * (self.u + u);
-            let (mut l, bound) = short_length_at(b, c, self.u, u, self.deriv(m), self.deriv2(m));
-            match bound {
-                Some(rel) if self.err + rel * l.abs() <= budget => self.err += rel * l.abs(),
-                Some(_) => l = gauss_length(b, self.u, u),
-                None => {}
-            }
-            self.u = u;
-            self.s += l;
-            self.d1 = self.deriv(u);
-            self.d2 = self.deriv2(u);
-            self.speed = self.d1.norm();
+            self.measure_to(u, false);
             let f = self.s - s;
             if f.abs() <= tol {
                 return u;

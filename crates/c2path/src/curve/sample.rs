@@ -126,14 +126,7 @@ pub(crate) fn sample_with_peaks(
     let mut at = |s: f64, seg: usize, u: f64| {
         if u.is_nan() {
             let (_, u, (d1, d2)) = marcher.locate(s);
-            let p = marcher.point(u);
-            Sample {
-                s,
-                x: p.x,
-                y: p.y,
-                heading: headings.next(d1),
-                curvature: curvature_of(d1, d2),
-            }
+            sample_of(s, marcher.point(u), d1, d2, &mut headings)
         } else {
             point(spline, s, seg, u, &mut headings)
         }
@@ -224,14 +217,25 @@ pub(crate) fn quick_samples(spline: &Spline, lengths: &[f64], upto: f64, step: f
 #[inline]
 fn point(spline: &Spline, s: f64, seg: usize, u: f64, headings: &mut Headings) -> Sample {
     let b = &spline.segments()[seg];
-    let p = b.eval(u);
-    let d1 = b.deriv(u);
+    sample_of(s, b.eval(u).coords, b.deriv(u), b.deriv2(u), headings)
+}
+
+/// The sample at arc length `s` of the point `p` where the curve has derivatives B′ = `d1`,
+/// B″ = `d2`; its heading from `headings`.
+#[inline]
+fn sample_of(
+    s: f64,
+    p: Vector2<f64>,
+    d1: Vector2<f64>,
+    d2: Vector2<f64>,
+    headings: &mut Headings,
+) -> Sample {
     Sample {
         s,
         x: p.x,
         y: p.y,
         heading: headings.next(d1),
-        curvature: curvature_of(d1, b.deriv2(u)),
+        curvature: curvature_of(d1, d2),
     }
 }
 

@@ -312,11 +312,7 @@ pub(super) fn safe_smooth_measured(
     let (mut margin, mut through_gap) = (margin, false);
     if front_end == FrontEnd::Taut {
         let length = best.length(options)?;
-        let taut = best
-            .waypoints
-            .windows(2)
-            .map(|w| (w[1] - w[0]).norm())
-            .sum();
+        let taut = taut::length(&best.waypoints);
         if let Some((route, rho)) = through_gaps(
             planner,
             start,
